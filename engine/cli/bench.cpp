@@ -1,0 +1,240 @@
+#include "cli/bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include <unistd.h>
+
+#include <Simbody.h>
+#include <nlohmann/json.hpp>
+
+#include "common/error.h"
+#include "lua/drive_params_file.h"
+#include "lua/script.h"
+#include "robot/robot.h"
+#include "robot/robot_description.h"
+
+#ifndef CLAMPSIM_DATA_DIR
+#define CLAMPSIM_DATA_DIR "."
+#endif
+
+namespace clampsim::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const char kScript[] = "scripts/panda_hold_and_move.lua";
+const char kUrdf[] = "robots/panda/panda.urdf";
+const char kParams[] = "robots/panda/flexible.lua";
+
+std::string DataPath(const std::string& relative) {
+  return fs::exists(relative) ? relative : (fs::path(CLAMPSIM_DATA_DIR) / relative).string();
+}
+
+struct ScriptRun {
+  double sim_time = 0, wall = 0;
+  std::string out_dir;
+};
+
+ScriptRun RunDefault(const fs::path& out, const std::map<std::string, std::string>& sets) {
+  lua::ScriptOptions options;
+  options.path = DataPath(kScript);
+  options.out_dir = out.string();
+  options.sets = sets;
+  lua::RunScript(options);
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  return {summary["t_end"].get<double>(), summary["wall_time_s"].get<double>(), out.string()};
+}
+
+// Reads the q.1..q.n columns of a log.
+std::vector<std::vector<double>> ReadQ(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line;
+  std::getline(in, line);
+  std::vector<int> columns;
+  {
+    std::stringstream header(line);
+    std::string name;
+    for (int c = 0; std::getline(header, name, ','); ++c)
+      if (name.rfind("q.", 0) == 0) columns.push_back(c);
+  }
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    std::vector<double> values, q;
+    while (std::getline(row, cell, ',')) values.push_back(std::stod(cell));
+    for (int c : columns) q.push_back(values.at(c));
+    rows.push_back(q);
+  }
+  return rows;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// The default experiment stepped by a bare Simbody loop: the same plant, integrator, control
+// period and control law (joint impedance, D from the diagonal of M-bar, gravity compensation,
+// minimum-jerk targets), written directly against Simbody with no clampsim layers (no
+// Simulation, no separate controller model, no logging, no Lua). Returns wall seconds.
+double RunBareSimbody(double duration, double accuracy, Eigen::VectorXd* q_final) {
+  const robot::RobotDescription description = robot::LoadUrdf(DataPath(kUrdf));
+  const robot::DriveParams drive = lua::LoadDriveParams(DataPath(kParams), description);
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  SimTK::GeneralForceSubsystem forces(system);
+  SimTK::Force::Gravity gravity(forces, matter, SimTK::Vec3(0, 0, -9.81));
+  robot::RobotOptions options;
+  const robot::Robot plant(description, drive, options, &system, &matter, &forces);
+  SimTK::State state = system.realizeTopology();
+  const int n = 7;
+  const double pi = std::acos(-1.0);
+  Eigen::VectorXd home(n), a(n), b(n), K(n);
+  home << 0, -pi / 4, 0, -3 * pi / 4, 0, pi / 2, pi / 4;
+  a << 0.5, -0.3, 0.3, -2.2, -0.2, 1.9, 0.5;
+  b << -0.4, 0.1, -0.3, -1.9, 0.3, 2.1, 1.0;
+  K << 600, 600, 600, 600, 250, 150, 50;
+
+  // Gravity torque at q from Simbody's inverse dynamics with u = 0 (links only, rotors fixed).
+  auto gravity_at = [&](SimTK::State& s) {
+    system.realize(s, SimTK::Stage::Position);
+    // g(q) = -J^T F_gravity: generalized gravity from Simbody's body forces.
+    SimTK::Vector f;
+    matter.multiplyBySystemJacobianTranspose(s, gravity.getBodyForces(s), f);
+    return SimTK::Vector(-f);
+  };
+  {
+    SimTK::State s0 = state;
+    for (int i = 0; i < n; ++i) matter.getMobilizedBody(SimTK::MobilizedBodyIndex(1 + i))
+                                    .setOneQ(s0, 0, home(i));
+    system.realize(s0, SimTK::Stage::Position);
+    const SimTK::Vector g = gravity_at(s0);
+    Eigen::VectorXd preload(n);
+    for (int i = 0; i < n; ++i) preload(i) = g[i];
+    plant.SetConfiguration(&state, home, Eigen::VectorXd::Zero(n), preload);
+  }
+
+  SimTK::RungeKuttaMersonIntegrator integ(system);
+  integ.setAccuracy(accuracy);
+  integ.setAllowInterpolation(false);
+  integ.setMaximumStepSize(1e-3);
+  integ.initialize(state);
+  const Clock::time_point start = Clock::now();
+  Eigen::VectorXd start_q = home, goal = home, last_tau = Eigen::VectorXd::Zero(n);
+  double t_start = 0;
+  const int64_t steps = std::llround(duration / 1e-3);
+  SimTK::Matrix M;
+  for (int64_t k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * 1e-3;
+    SimTK::State& s = integ.updAdvancedState();
+    auto minjerk = [&](double tt, double* rate) {
+      const double d = 2.0, x = std::clamp((tt - t_start) / d, 0.0, 1.0);
+      *rate = (tt - t_start) >= d ? 0 : (30 * x * x - 60 * x * x * x + 30 * x * x * x * x) / d;
+      return x * x * x * (10 - 15 * x + 6 * x * x);
+    };
+    if (k == 2000 || k == 5000) {
+      double r = 0;
+      start_q = start_q + minjerk(t, &r) * (goal - start_q);
+      goal = k == 2000 ? a : b;
+      t_start = t;
+    }
+    double rate = 0;
+    const double progress = minjerk(t, &rate);
+    const SimTK::Vector g = gravity_at(s);
+    matter.calcM(s, M);
+    Eigen::VectorXd tau(n);
+    for (int i = 0; i < n; ++i) {
+      const SimTK::MobilizedBody& body = matter.getMobilizedBody(SimTK::MobilizedBodyIndex(1 + i));
+      const double q = body.getOneQ(s, 0), qd = body.getOneU(s, 0);
+      const double mbar = M(i, i) + drive.joints[i].B / (1 + drive.joints[i].K_T);
+      const double D = 2 * std::sqrt(K(i) * mbar);
+      const double q_d = start_q(i) + progress * (goal(i) - start_q(i));
+      const double qd_d = rate * (goal(i) - start_q(i));
+      tau(i) = K(i) * (q_d - q) + D * (qd_d - qd) + g[i];
+      tau(i) = std::clamp(tau(i), -description.movable_joint(i).tau_max,
+                          description.movable_joint(i).tau_max);
+      if (k > 0) tau(i) = std::clamp(tau(i), last_tau(i) - 1.0, last_tau(i) + 1.0);
+    }
+    last_tau = tau;
+    plant.SetCommandedTorque(&s, tau);
+    integ.reinitialize(SimTK::Stage::Dynamics, false);
+    const double t_next = static_cast<double>(k + 1) * 1e-3;
+    while (integ.getTime() < t_next) integ.stepTo(t_next);
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  *q_final = plant.q(integ.getState());
+  return wall;
+}
+
+int BenchSim() {
+  const fs::path tmp = fs::temp_directory_path() / ("clampsim-bench-" + std::to_string(::getpid()));
+  const int repeats = 3;
+  std::vector<double> flexible, rigid, bare;
+  ScriptRun flex_run, rigid_run;
+  Eigen::VectorXd q_bare;
+  // Interleaved repeats, median of each: spreads the noise of a shared machine evenly.
+  for (int r = 0; r < repeats; ++r) {
+    flex_run = RunDefault(tmp / "flexible", {});
+    flexible.push_back(flex_run.sim_time / flex_run.wall);
+    rigid_run = RunDefault(tmp / "rigid", {{"joints", "rigid"}});
+    rigid.push_back(rigid_run.sim_time / rigid_run.wall);
+    const double wall = RunBareSimbody(flex_run.sim_time, 1e-3, &q_bare);
+    bare.push_back(flex_run.sim_time / wall);
+  }
+  const ScriptRun tight = RunDefault(tmp / "tight", {{"accuracy", "1e-8"}});
+  const auto q_default = ReadQ(fs::path(flex_run.out_dir) / "log.csv");
+  const auto q_tight = ReadQ(fs::path(tight.out_dir) / "log.csv");
+  double q_error = 0;
+  for (size_t k = 0; k < std::min(q_default.size(), q_tight.size()); ++k)
+    for (size_t i = 0; i < q_default[k].size(); ++i)
+      q_error = std::max(q_error, std::abs(q_default[k][i] - q_tight[k][i]));
+  std::ifstream summary_in(fs::path(flex_run.out_dir) / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summary_in);
+  double bare_diff = 0;
+  for (int i = 0; i < q_bare.size(); ++i)
+    bare_diff = std::max(bare_diff, std::abs(q_bare(i) - summary["final"]["q"][i].get<double>()));
+  fs::remove_all(tmp);
+
+  const double rtf_flexible = Median(flexible), rtf_rigid = Median(rigid), rtf_bare = Median(bare);
+  std::printf("benchmark sim: default experiment (%s), %.1f s simulated, 1 kHz control,\n",
+              kScript, flex_run.sim_time);
+  std::printf("RungeKuttaMerson, accuracy %g, median of %d interleaved runs\n\n",
+              summary["integrator"]["accuracy"].get<double>(), repeats);
+  std::printf("%-34s %10s\n", "variant", "RTF");
+  std::printf("%-34s %10.2f\n", "clampsim, flexible joints", rtf_flexible);
+  std::printf("%-34s %10.2f\n", "clampsim, rigid joints", rtf_rigid);
+  std::printf("%-34s %10.2f\n", "bare Simbody loop, flexible", rtf_bare);
+  std::printf("\nmax |q - q_tight| over the run (tight: accuracy 1e-8): %.3g rad\n", q_error);
+  std::printf("max |q_final bare - q_final clampsim|: %.3g rad\n\n", bare_diff);
+  std::printf("rtf_flexible: %.2f\n", rtf_flexible);
+  std::printf("rtf_rigid: %.2f\n", rtf_rigid);
+  std::printf("rtf_bare_simbody: %.2f\n", rtf_bare);
+  std::printf("overhead_vs_bare: %.3f\n", rtf_bare / rtf_flexible);
+  std::printf("q_error_vs_tight_rad: %.3g\n", q_error);
+  return 0;
+}
+
+}  // namespace
+
+int RunBenchmark(const std::string& name) {
+  if (name.empty()) {
+    std::printf("benchmarks (clampsim bench NAME):\n");
+    std::printf("  sim   real-time factor of the default experiment: flexible, rigid, and the\n"
+                "        flexible model in a bare Simbody loop (engine overhead as a ratio)\n");
+    return 0;
+  }
+  if (name == "sim") return BenchSim();
+  throw Error("bench: unknown benchmark '" + name + "' (known: sim)");
+}
+
+}  // namespace clampsim::cli

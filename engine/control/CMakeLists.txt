@@ -1,0 +1,2 @@
+add_library(clampsim_control STATIC joint_controllers.cpp)
+target_link_libraries(clampsim_control PUBLIC clampsim_robot)

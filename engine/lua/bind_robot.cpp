@@ -1,0 +1,358 @@
+// Lua bindings of engine/robot and engine/control: the Robot (state, model queries) and its
+// joint controllers.
+#include "lua/bindings.h"
+#include "lua/lua_util.h"
+
+namespace clampsim::lua {
+namespace {
+
+struct ControllerRef {
+  SimPtr sim;
+};
+
+const sim::Simulation& RobotSim(lua_State* L) {
+  return **static_cast<SimPtr*>(luaL_checkudata(L, 1, kRobotType));
+}
+sim::Simulation& UpdRobotSim(lua_State* L) {
+  return **static_cast<SimPtr*>(luaL_checkudata(L, 1, kRobotType));
+}
+
+int NumDofs(lua_State* L) { return RobotSim(L).robot().num_dofs(); }
+
+// Optional configuration argument: the robot's current q when absent.
+Eigen::VectorXd OptQ(lua_State* L, int index, const char* what) {
+  if (lua_isnoneornil(L, index)) return RobotSim(L).q();
+  return ToVector(L, index, NumDofs(L), what);
+}
+
+int LinkIndex(lua_State* L, int index, const char* what) {
+  const robot::RobotDescription& d = RobotSim(L).robot().description();
+  return d.GetLinkIndex(luaL_checkstring(L, index), what);
+}
+
+Eigen::Vector3d OptPoint(lua_State* L, int index, const char* what) {
+  if (lua_isnoneornil(L, index)) return Eigen::Vector3d::Zero();
+  return ToVector(L, index, 3, what);
+}
+
+template <Eigen::VectorXd (sim::Simulation::*Getter)() const>
+int l_vector(lua_State* L) {
+  return Guard(L, [L] {
+    PushVector(L, (RobotSim(L).*Getter)());
+    return 1;
+  });
+}
+
+int l_set_q(lua_State* L) {
+  return Guard(L, [L] {
+    const int n = NumDofs(L);
+    const Eigen::VectorXd q = ToVector(L, 2, n, "robot:set_q");
+    Eigen::VectorXd qdot = Eigen::VectorXd::Zero(n);
+    bool preload = true;
+    if (lua_istable(L, 3)) {
+      CheckKeys(L, 3, {"qdot", "preload"}, "robot:set_q");
+      qdot = OptVectorField(L, 3, "qdot", n, qdot, "robot:set_q");
+      preload = OptBoolField(L, 3, "preload", true, "robot:set_q");
+    }
+    UpdRobotSim(L).SetConfiguration(q, qdot, preload);
+    return 0;
+  });
+}
+
+int l_set_theta(lua_State* L) {
+  return Guard(L, [L] {
+    const int n = NumDofs(L);
+    const Eigen::VectorXd theta = ToVector(L, 2, n, "robot:set_theta");
+    const Eigen::VectorXd thetadot = lua_isnoneornil(L, 3)
+                                         ? Eigen::VectorXd::Zero(n)
+                                         : ToVector(L, 3, n, "robot:set_theta (thetadot)");
+    UpdRobotSim(L).SetMotorState(theta, thetadot);
+    return 0;
+  });
+}
+
+int l_num_joints(lua_State* L) {
+  return Guard(L, [L] {
+    lua_pushinteger(L, NumDofs(L));
+    return 1;
+  });
+}
+
+int l_joint_names(lua_State* L) {
+  return Guard(L, [L] {
+    const robot::RobotDescription& d = RobotSim(L).robot().description();
+    lua_createtable(L, d.num_dofs(), 0);
+    for (int i = 0; i < d.num_dofs(); ++i) {
+      lua_pushstring(L, d.movable_joint(i).name.c_str());
+      lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+  });
+}
+
+int l_link_names(lua_State* L) {
+  return Guard(L, [L] {
+    const robot::RobotDescription& d = RobotSim(L).robot().description();
+    lua_createtable(L, static_cast<int>(d.links.size()), 0);
+    for (size_t i = 0; i < d.links.size(); ++i) {
+      lua_pushstring(L, d.links[i].name.c_str());
+      lua_rawseti(L, -2, static_cast<int>(i) + 1);
+    }
+    return 1;
+  });
+}
+
+int l_limits(lua_State* L) {
+  return Guard(L, [L] {
+    const robot::RobotDescription& d = RobotSim(L).robot().description();
+    Eigen::VectorXd lo(d.num_dofs()), hi(d.num_dofs()), v(d.num_dofs()), tau(d.num_dofs());
+    for (int i = 0; i < d.num_dofs(); ++i) {
+      lo(i) = d.movable_joint(i).q_min;
+      hi(i) = d.movable_joint(i).q_max;
+      v(i) = d.movable_joint(i).qdot_max;
+      tau(i) = d.movable_joint(i).tau_max;
+    }
+    lua_createtable(L, 0, 4);
+    PushVector(L, lo);
+    lua_setfield(L, -2, "q_min");
+    PushVector(L, hi);
+    lua_setfield(L, -2, "q_max");
+    PushVector(L, v);
+    lua_setfield(L, -2, "qdot_max");
+    PushVector(L, tau);
+    lua_setfield(L, -2, "tau_max");
+    return 1;
+  });
+}
+
+int l_fk(lua_State* L) {
+  return Guard(L, [L] {
+    const int link = LinkIndex(L, 2, "robot:fk");
+    const Eigen::Isometry3d X_WL = RobotSim(L).model().CalcLinkPose(link, OptQ(L, 3, "robot:fk"));
+    lua_createtable(L, 0, 2);
+    PushVector(L, X_WL.translation());
+    lua_setfield(L, -2, "xyz");
+    Eigen::VectorXd R(9);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) R(3 * r + c) = X_WL.linear()(r, c);
+    PushVector(L, R);
+    lua_setfield(L, -2, "rotation");
+    return 1;
+  });
+}
+
+int l_jacobian(lua_State* L) {
+  return Guard(L, [L] {
+    const int link = LinkIndex(L, 2, "robot:jacobian");
+    PushMatrix(L, RobotSim(L).model().CalcJacobian(link, OptPoint(L, 3, "robot:jacobian p_L"),
+                                                   OptQ(L, 4, "robot:jacobian q")));
+    return 1;
+  });
+}
+
+int l_mass_matrix(lua_State* L) {
+  return Guard(L, [L] {
+    PushMatrix(L, RobotSim(L).model().CalcMassMatrix(OptQ(L, 2, "robot:mass_matrix")));
+    return 1;
+  });
+}
+
+int l_mbar(lua_State* L) {
+  return Guard(L, [L] {
+    PushMatrix(L, RobotSim(L).model().CalcMbar(OptQ(L, 2, "robot:mbar")));
+    return 1;
+  });
+}
+
+int l_gravity_torques(lua_State* L) {
+  return Guard(L, [L] {
+    PushVector(L, RobotSim(L).model().CalcGravityTorques(OptQ(L, 2, "robot:gravity_torques")));
+    return 1;
+  });
+}
+
+int l_coriolis(lua_State* L) {
+  return Guard(L, [L] {
+    const Eigen::VectorXd q = OptQ(L, 2, "robot:coriolis q");
+    const Eigen::VectorXd qdot = lua_isnoneornil(L, 3)
+                                     ? RobotSim(L).qdot()
+                                     : ToVector(L, 3, NumDofs(L), "robot:coriolis qdot");
+    PushVector(L, RobotSim(L).model().CalcCoriolisTorques(q, qdot));
+    return 1;
+  });
+}
+
+int l_lambda(lua_State* L) {
+  return Guard(L, [L] {
+    const int link = LinkIndex(L, 2, "robot:lambda");
+    PushMatrix(L, RobotSim(L).model().CalcLambda(link, OptPoint(L, 3, "robot:lambda p_L"),
+                                                 OptQ(L, 4, "robot:lambda q")));
+    return 1;
+  });
+}
+
+// Pushes the sensor table a Lua controller function receives.
+void PushSensors(lua_State* L, const control::JointSensors& s) {
+  lua_createtable(L, 0, 6);
+  lua_pushnumber(L, s.t);
+  lua_setfield(L, -2, "t");
+  PushVector(L, s.q);
+  lua_setfield(L, -2, "q");
+  PushVector(L, s.qdot);
+  lua_setfield(L, -2, "qdot");
+  PushVector(L, s.theta);
+  lua_setfield(L, -2, "theta");
+  PushVector(L, s.thetadot);
+  lua_setfield(L, -2, "thetadot");
+  PushVector(L, s.tau_J);
+  lua_setfield(L, -2, "tau_J");
+}
+
+int l_controller(lua_State* L) {
+  return Guard(L, [L] {
+    sim::Simulation& sim = UpdRobotSim(L);
+    const int n = NumDofs(L);
+    const std::string name = luaL_checkstring(L, 2);
+    if (lua_isnoneornil(L, 3)) {
+      lua_settop(L, 2);
+      lua_newtable(L);
+    }
+    luaL_checktype(L, 3, LUA_TTABLE);
+    const std::string ctx = "robot:controller('" + name + "')";
+    // Franka's example joint gains for the Panda; a neutral default for other robots.
+    Eigen::VectorXd k_default = Eigen::VectorXd::Constant(n, 100.0);
+    Eigen::VectorXd d_default = Eigen::VectorXd::Constant(n, 10.0);
+    if (n == 7) {
+      k_default << 600, 600, 600, 600, 250, 150, 50;
+      d_default << 50, 50, 50, 50, 30, 25, 15;
+    }
+    std::unique_ptr<control::JointController> controller;
+    if (name == "pd_gravity") {
+      CheckKeys(L, 3, {"kp", "kd", "q_d"}, ctx);
+      controller = std::make_unique<control::PdGravityController>(
+          OptVectorField(L, 3, "q_d", n, sim.q(), ctx), OptVectorField(L, 3, "kp", n, k_default, ctx),
+          OptVectorField(L, 3, "kd", n, d_default, ctx));
+    } else if (name == "joint_impedance") {
+      CheckKeys(L, 3, {"stiffness", "damping_ratio", "q_d"}, ctx);
+      controller = std::make_unique<control::JointImpedanceController>(
+          OptVectorField(L, 3, "q_d", n, sim.q(), ctx),
+          OptVectorField(L, 3, "stiffness", n, k_default, ctx),
+          OptVectorField(L, 3, "damping_ratio", n, Eigen::VectorXd::Constant(n, 1.0), ctx));
+    } else if (name == "lua") {
+      CheckKeys(L, 3, {"fn"}, ctx);
+      if (lua_getfield(L, 3, "fn") != LUA_TFUNCTION)
+        throw Error(ctx + ": field 'fn' must be a function(sensors, robot) returning tau_d");
+      const int fn_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+      lua_pushvalue(L, 1);
+      const int robot_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+      controller = std::make_unique<control::FunctionController>(
+          "lua", [L, fn_ref, robot_ref, n](const control::JointSensors& s) {
+            lua_rawgeti(L, LUA_REGISTRYINDEX, fn_ref);
+            PushSensors(L, s);
+            lua_rawgeti(L, LUA_REGISTRYINDEX, robot_ref);
+            ProtectedCall(L, 2, 1);
+            Eigen::VectorXd tau;
+            try {
+              tau = ToVector(L, -1, n, "lua controller result");
+            } catch (...) {
+              lua_pop(L, 1);
+              throw;
+            }
+            lua_pop(L, 1);
+            return tau;
+          });
+    } else {
+      throw Error("robot:controller: unknown controller '" + name +
+                  "' (known: pd_gravity, joint_impedance, lua)");
+    }
+    sim.SetController(std::move(controller));
+    NewUserdata<ControllerRef>(L, kControllerType,
+                               ControllerRef{*static_cast<SimPtr*>(lua_touserdata(L, 1))});
+    return 1;
+  });
+}
+
+control::JointTargetController& CheckTargetController(lua_State* L, const char* what) {
+  auto* ref = static_cast<ControllerRef*>(luaL_checkudata(L, 1, kControllerType));
+  auto* c = dynamic_cast<control::JointTargetController*>(ref->sim->controller());
+  if (!c) throw Error(std::string(what) + ": this controller has no joint target");
+  return *c;
+}
+
+int l_ctl_set_target(lua_State* L) {
+  return Guard(L, [L] {
+    control::JointTargetController& c = CheckTargetController(L, "controller:set_target");
+    auto* ref = static_cast<ControllerRef*>(lua_touserdata(L, 1));
+    const Eigen::VectorXd q = ToVector(L, 2, ref->sim->robot().num_dofs(), "controller:set_target");
+    c.SetTarget(q, ref->sim->time(), luaL_optnumber(L, 3, 0.0));
+    return 0;
+  });
+}
+
+int l_ctl_target(lua_State* L) {
+  return Guard(L, [L] {
+    control::JointTargetController& c = CheckTargetController(L, "controller:target");
+    auto* ref = static_cast<ControllerRef*>(lua_touserdata(L, 1));
+    PushVector(L, c.target(ref->sim->time()));
+    return 1;
+  });
+}
+
+int l_ctl_name(lua_State* L) {
+  return Guard(L, [L] {
+    auto* ref = static_cast<ControllerRef*>(luaL_checkudata(L, 1, kControllerType));
+    lua_pushstring(L, ref->sim->controller() ? ref->sim->controller()->name().c_str() : "");
+    return 1;
+  });
+}
+
+int l_robot_gc(lua_State* L) { return GcUserdata<SimPtr>(L, kRobotType); }
+int l_ctl_gc(lua_State* L) { return GcUserdata<ControllerRef>(L, kControllerType); }
+
+}  // namespace
+
+void PushRobot(lua_State* L, const SimPtr& sim) { NewUserdata<SimPtr>(L, kRobotType, sim); }
+
+void RegisterRobot(lua_State* L) {
+  static const luaL_Reg robot_methods[] = {
+      {"q", l_vector<&sim::Simulation::q>},
+      {"qdot", l_vector<&sim::Simulation::qdot>},
+      {"theta", l_vector<&sim::Simulation::theta>},
+      {"thetadot", l_vector<&sim::Simulation::thetadot>},
+      {"tau_J", l_vector<&sim::Simulation::tau_J>},
+      {"tau_d", l_vector<&sim::Simulation::tau_d>},
+      {"set_q", l_set_q},
+      {"set_theta", l_set_theta},
+      {"num_joints", l_num_joints},
+      {"joint_names", l_joint_names},
+      {"link_names", l_link_names},
+      {"limits", l_limits},
+      {"fk", l_fk},
+      {"jacobian", l_jacobian},
+      {"mass_matrix", l_mass_matrix},
+      {"mbar", l_mbar},
+      {"gravity_torques", l_gravity_torques},
+      {"coriolis", l_coriolis},
+      {"lambda", l_lambda},
+      {"controller", l_controller},
+      {nullptr, nullptr}};
+  luaL_newmetatable(L, kRobotType);
+  luaL_newlib(L, robot_methods);
+  lua_setfield(L, -2, "__index");
+  lua_pushcfunction(L, l_robot_gc);
+  lua_setfield(L, -2, "__gc");
+  lua_pop(L, 1);
+
+  static const luaL_Reg controller_methods[] = {{"set_target", l_ctl_set_target},
+                                                {"target", l_ctl_target},
+                                                {"name", l_ctl_name},
+                                                {nullptr, nullptr}};
+  luaL_newmetatable(L, kControllerType);
+  luaL_newlib(L, controller_methods);
+  lua_setfield(L, -2, "__index");
+  lua_pushcfunction(L, l_ctl_gc);
+  lua_setfield(L, -2, "__gc");
+  lua_pop(L, 1);
+}
+
+}  // namespace clampsim::lua

@@ -1,0 +1,268 @@
+// Lua bindings of engine/sim: clampsim.new{...} and the Simulation methods.
+#include <filesystem>
+
+#include "lua/bindings.h"
+#include "lua/drive_params_file.h"
+#include "lua/lua_util.h"
+#include "robot/robot_description.h"
+
+namespace clampsim::lua {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A Lua function kept in the registry, called with the sim as argument.
+sim::Simulation::Callback MakeCallback(lua_State* L, int fn_index, int sim_index) {
+  lua_pushvalue(L, fn_index);
+  const int fn_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  lua_pushvalue(L, sim_index);
+  const int sim_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  return [L, fn_ref, sim_ref](sim::Simulation&) {
+    lua_rawgeti(L, LUA_REGISTRYINDEX, fn_ref);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, sim_ref);
+    ProtectedCall(L, 1, 0);
+  };
+}
+
+double SetOr(ScriptContext& context, const std::string& key, double value) {
+  auto it = context.sets.find(key);
+  if (it == context.sets.end()) return value;
+  context.used_sets.insert(key);
+  try {
+    size_t used = 0;
+    const double v = std::stod(it->second, &used);
+    if (used != it->second.size()) throw std::invalid_argument(key);
+    return v;
+  } catch (const std::exception&) {
+    throw Error("--set " + key + "=" + it->second + ": expected a number");
+  }
+}
+
+int l_new(lua_State* L) {
+  return Guard(L, [L] {
+    const std::string ctx = "clampsim.new";
+    if (lua_isnoneornil(L, 1)) lua_newtable(L);
+    luaL_checktype(L, 1, LUA_TTABLE);
+    CheckKeys(L, 1,
+              {"dt", "duration", "seed", "out", "integrator", "accuracy", "gravity", "max_speed",
+               "progress"},
+              ctx);
+    ScriptContext& context = GetContext(L);
+    sim::SimulationOptions o;
+    o.dt = SetOr(context, "dt", OptNumberField(L, 1, "dt", o.dt, ctx));
+    o.duration = SetOr(context, "duration", OptNumberField(L, 1, "duration", o.duration, ctx));
+    const double seed = SetOr(context, "seed", OptNumberField(L, 1, "seed", 1, ctx));
+    if (!(seed >= 0) || seed != std::floor(seed)) throw Error(ctx + ": seed must be an integer >= 0");
+    o.seed = static_cast<uint64_t>(seed);
+    o.accuracy = SetOr(context, "accuracy", OptNumberField(L, 1, "accuracy", o.accuracy, ctx));
+    o.max_speed = OptNumberField(L, 1, "max_speed", o.max_speed, ctx);
+    o.integrator = OptStringField(L, 1, "integrator", o.integrator, ctx);
+    if (context.sets.count("integrator")) {
+      o.integrator = context.sets["integrator"];
+      context.used_sets.insert("integrator");
+    }
+    o.gravity_W = OptVectorField(L, 1, "gravity", 3, o.gravity_W, ctx);
+    o.progress = OptBoolField(L, 1, "progress", context.progress, ctx);
+    const std::string stem = fs::path(context.script_path).stem().string();
+    o.out_dir = OptStringField(L, 1, "out", "out/" + (stem.empty() ? "run" : stem), ctx);
+    if (!context.out_override.empty()) o.out_dir = context.out_override;
+    o.script = context.script_path;
+    o.parameters = context.parameters;
+    auto sim = std::make_shared<sim::Simulation>(o);
+    context.sims.push_back(sim);
+    NewUserdata<SimPtr>(L, kSimType, sim);
+    return 1;
+  });
+}
+
+int l_robot(lua_State* L) {
+  return Guard(L, [L] {
+    SimPtr& sim = CheckSim(L, 1);
+    const std::string ctx = "sim:robot";
+    const std::string urdf = ResolvePath(L, luaL_checkstring(L, 2));
+    if (lua_isnoneornil(L, 3)) {
+      lua_settop(L, 2);
+      lua_newtable(L);
+    }
+    luaL_checktype(L, 3, LUA_TTABLE);
+    CheckKeys(L, 3, {"joints", "friction", "params", "joint_limits", "base", "noise"}, ctx);
+    robot::RobotOptions options;
+    const std::string mode = OptStringField(L, 3, "joints", "flexible", ctx);
+    if (mode == "flexible") {
+      options.joints = robot::JointMode::kFlexible;
+    } else if (mode == "rigid") {
+      options.joints = robot::JointMode::kRigid;
+    } else {
+      throw Error(ctx + ": joints = '" + mode + "': expected 'flexible' or 'rigid'");
+    }
+    options.friction = OptBoolField(L, 3, "friction", false, ctx);
+    options.joint_limits = OptBoolField(L, 3, "joint_limits", true, ctx);
+    if (lua_getfield(L, 3, "base") == LUA_TTABLE) {
+      CheckKeys(L, -1, {"xyz", "rpy"}, ctx + " base");
+      const Eigen::Vector3d xyz = OptVectorField(L, -1, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
+      const Eigen::Vector3d rpy = OptVectorField(L, -1, "rpy", 3, Eigen::Vector3d::Zero(), ctx);
+      options.X_WB.translation() = xyz;
+      options.X_WB.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    }
+    lua_pop(L, 1);
+
+    const robot::RobotDescription description = robot::LoadUrdf(urdf);
+    const std::string default_params = (fs::path(urdf).parent_path() / "flexible.lua").string();
+    std::string params_path = OptStringField(L, 3, "params", "", ctx);
+    robot::DriveParams drive;
+    if (!params_path.empty()) {
+      drive = LoadDriveParams(ResolvePath(L, params_path), description);
+    } else if (fs::exists(default_params)) {
+      drive = LoadDriveParams(default_params, description);
+    } else if (options.joints == robot::JointMode::kFlexible) {
+      throw Error(ctx + ": flexible joints need drive parameters, and '" + default_params +
+                  "' does not exist (give params = PATH, or joints = 'rigid')");
+    } else {
+      drive.joints.assign(description.num_dofs(), robot::JointDriveParams{});
+      for (int i = 0; i < description.num_dofs(); ++i) {
+        drive.joints[i].B = 0;
+        drive.joints[i].friction_A = description.movable_joint(i).friction;
+      }
+    }
+    sim->AddRobot(description, drive, options);
+    if (lua_getfield(L, 3, "noise") == LUA_TTABLE) {
+      CheckKeys(L, -1, {"q", "qdot", "theta", "tau_J"}, ctx + " noise");
+      sim::SensorNoise noise;
+      noise.q = OptNumberField(L, -1, "q", 0, ctx + " noise");
+      noise.qdot = OptNumberField(L, -1, "qdot", 0, ctx + " noise");
+      noise.theta = OptNumberField(L, -1, "theta", 0, ctx + " noise");
+      noise.tau_J = OptNumberField(L, -1, "tau_J", 0, ctx + " noise");
+      sim->SetNoise(noise);
+    }
+    lua_pop(L, 1);
+    PushRobot(L, sim);
+    return 1;
+  });
+}
+
+int l_every(lua_State* L) {
+  return Guard(L, [L] {
+    SimPtr& sim = CheckSim(L, 1);
+    const double period = luaL_checknumber(L, 2);
+    luaL_checktype(L, 3, LUA_TFUNCTION);
+    sim->Every(period, MakeCallback(L, 3, 1));
+    return 0;
+  });
+}
+
+int l_at(lua_State* L) {
+  return Guard(L, [L] {
+    SimPtr& sim = CheckSim(L, 1);
+    const double t = luaL_checknumber(L, 2);
+    luaL_checktype(L, 3, LUA_TFUNCTION);
+    sim->At(t, MakeCallback(L, 3, 1));
+    return 0;
+  });
+}
+
+int l_log(lua_State* L) {
+  return Guard(L, [L] {
+    SimPtr& sim = CheckSim(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    std::vector<std::string> names;
+    const int n = static_cast<int>(lua_rawlen(L, 2));
+    for (int i = 1; i <= n; ++i) {
+      lua_rawgeti(L, 2, i);
+      if (lua_type(L, -1) != LUA_TSTRING) throw Error("sim:log: signal names must be strings");
+      names.push_back(lua_tostring(L, -1));
+      lua_pop(L, 1);
+    }
+    const double every = OptNumberField(L, 2, "every", 0, "sim:log");
+    sim->Log(names, every);
+    return 0;
+  });
+}
+
+int l_run(lua_State* L) {
+  return Guard(L, [L] {
+    CheckSim(L, 1)->Run();
+    return 0;
+  });
+}
+
+int l_step(lua_State* L) {
+  return Guard(L, [L] {
+    const lua_Integer n = luaL_optinteger(L, 2, 1);
+    if (n < 0) throw Error("sim:step: n must be >= 0");
+    SimPtr& sim = CheckSim(L, 1);
+    try {
+      sim->Step(n);
+    } catch (const std::exception& e) {
+      sim->Finish(sim::RunStatus::kError, e.what());
+      throw;
+    }
+    return 0;
+  });
+}
+
+int l_stop(lua_State* L) {
+  return Guard(L, [L] {
+    CheckSim(L, 1)->Stop(luaL_optstring(L, 2, "stopped by the script"));
+    return 0;
+  });
+}
+
+int l_time(lua_State* L) {
+  return Guard(L, [L] {
+    lua_pushnumber(L, CheckSim(L, 1)->time());
+    return 1;
+  });
+}
+
+int l_record(lua_State* L) {
+  return Guard(L, [L] {
+    SimPtr& sim = CheckSim(L, 1);
+    sim->Record(luaL_checkstring(L, 2), luaL_checknumber(L, 3));
+    return 0;
+  });
+}
+
+int l_out_dir(lua_State* L) {
+  return Guard(L, [L] {
+    lua_pushstring(L, CheckSim(L, 1)->options().out_dir.c_str());
+    return 1;
+  });
+}
+
+int l_get_robot(lua_State* L) {
+  return Guard(L, [L] {
+    SimPtr& sim = CheckSim(L, 1);
+    sim->robot();
+    PushRobot(L, sim);
+    return 1;
+  });
+}
+
+int l_gc(lua_State* L) { return GcUserdata<SimPtr>(L, kSimType); }
+
+}  // namespace
+
+SimPtr& CheckSim(lua_State* L, int index) {
+  return *static_cast<SimPtr*>(luaL_checkudata(L, index, kSimType));
+}
+
+void RegisterSim(lua_State* L) {
+  static const luaL_Reg methods[] = {
+      {"robot", l_robot},   {"get_robot", l_get_robot}, {"every", l_every}, {"at", l_at},
+      {"log", l_log},       {"run", l_run},             {"step", l_step},   {"stop", l_stop},
+      {"time", l_time},     {"record", l_record},       {"out_dir", l_out_dir},
+      {nullptr, nullptr}};
+  luaL_newmetatable(L, kSimType);
+  luaL_newlib(L, methods);
+  lua_setfield(L, -2, "__index");
+  lua_pushcfunction(L, l_gc);
+  lua_setfield(L, -2, "__gc");
+  lua_pop(L, 1);
+  lua_pushcfunction(L, l_new);
+  lua_setfield(L, -2, "new");
+}
+
+}  // namespace clampsim::lua

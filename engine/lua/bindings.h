@@ -1,0 +1,48 @@
+#pragma once
+// Internal: what the binding files share. One bind_<module>.cpp per engine module registers
+// its types; module.cpp opens the `clampsim` table.
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <lua.hpp>
+
+#include "sim/simulation.h"
+
+namespace clampsim::lua {
+
+using SimPtr = std::shared_ptr<sim::Simulation>;
+
+// Per-script state, kept in the Lua registry.
+struct ScriptContext {
+  std::string script_path;
+  std::string out_override;             // --out
+  std::map<std::string, std::string> sets;  // --set name=value
+  std::set<std::string> used_sets;
+  std::map<std::string, std::string> parameters;  // every parameter the script read
+  bool progress = false;
+  std::vector<SimPtr> sims;
+};
+
+ScriptContext& GetContext(lua_State* L);
+void SetContext(lua_State* L, ScriptContext* context);
+
+// A file named by a script: as given if it exists, else next to the script, else in the
+// project's data folder (robots/, environments/, ... under the source tree).
+std::string ResolvePath(lua_State* L, const std::string& path);
+
+constexpr const char* kSimType = "clampsim.Simulation";
+constexpr const char* kRobotType = "clampsim.Robot";
+constexpr const char* kControllerType = "clampsim.Controller";
+
+SimPtr& CheckSim(lua_State* L, int index);
+void PushRobot(lua_State* L, const SimPtr& sim);
+
+// Each adds its functions to the module table on top of the stack and creates its metatables.
+void RegisterSim(lua_State* L);      // bind_sim.cpp: clampsim.new and the Simulation type
+void RegisterRobot(lua_State* L);    // bind_robot.cpp: Robot and Controller types
+int OpenModule(lua_State* L);        // module.cpp: pushes the clampsim table
+
+}  // namespace clampsim::lua

@@ -1,0 +1,186 @@
+#include "lua/lua_util.h"
+
+#include <charconv>
+#include <cmath>
+
+namespace clampsim::lua {
+
+int Guard(lua_State* L, const std::function<int()>& f) {
+  {
+    try {
+      return f();
+    } catch (const ScriptError& e) {
+      lua_pushstring(L, e.what());
+    } catch (const std::exception& e) {
+      luaL_where(L, 1);
+      lua_pushstring(L, e.what());
+      lua_concat(L, 2);
+    }
+  }
+  // Raised outside the catch blocks so that the exception object is gone first.
+  return lua_error(L);
+}
+
+int Traceback(lua_State* L) {
+  const char* message = lua_tostring(L, 1);
+  if (message == nullptr) {
+    if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING) return 1;
+    message = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
+  }
+  // A message that already carries a traceback (raised inside a callback) keeps only that one.
+  if (std::string(message).find("stack traceback:") != std::string::npos) {
+    lua_pushstring(L, message);
+    return 1;
+  }
+  luaL_traceback(L, L, message, 1);
+  return 1;
+}
+
+void ProtectedCall(lua_State* L, int nargs, int nresults) {
+  const int base = lua_gettop(L) - nargs;
+  lua_pushcfunction(L, Traceback);
+  lua_insert(L, base);
+  const int status = lua_pcall(L, nargs, nresults, base);
+  lua_remove(L, base);
+  if (status != LUA_OK) {
+    std::string message = lua_tostring(L, -1) ? lua_tostring(L, -1) : "unknown Lua error";
+    lua_pop(L, 1);
+    throw ScriptError(message);
+  }
+}
+
+std::string FormatNumber(double v) {
+  if (std::isnan(v)) return "nan";
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof(buffer), v);
+  return std::string(buffer, r.ptr);
+}
+
+void CheckKeys(lua_State* L, int table, const std::vector<std::string>& allowed,
+               const std::string& context) {
+  table = lua_absindex(L, table);
+  lua_pushnil(L);
+  while (lua_next(L, table) != 0) {
+    lua_pop(L, 1);
+    if (lua_type(L, -1) != LUA_TSTRING) {
+      lua_pop(L, 1);
+      throw Error(context + ": expected a table of named fields");
+    }
+    const std::string key = lua_tostring(L, -1);
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || a == key;
+    if (!ok) {
+      lua_pop(L, 1);
+      std::string known;
+      for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
+      throw Error(context + ": unknown field '" + key + "' (known: " + known + ")");
+    }
+  }
+}
+
+bool HasField(lua_State* L, int table, const char* key) {
+  const bool has = lua_getfield(L, table, key) != LUA_TNIL;
+  lua_pop(L, 1);
+  return has;
+}
+
+double OptNumberField(lua_State* L, int table, const char* key, double fallback,
+                      const std::string& context) {
+  const int type = lua_getfield(L, table, key);
+  double v = fallback;
+  if (type != LUA_TNIL) {
+    if (!lua_isnumber(L, -1)) {
+      lua_pop(L, 1);
+      throw Error(context + ": field '" + key + "' must be a number");
+    }
+    v = lua_tonumber(L, -1);
+  }
+  lua_pop(L, 1);
+  return v;
+}
+
+std::string OptStringField(lua_State* L, int table, const char* key, const std::string& fallback,
+                           const std::string& context) {
+  const int type = lua_getfield(L, table, key);
+  std::string v = fallback;
+  if (type != LUA_TNIL) {
+    if (type != LUA_TSTRING) {
+      lua_pop(L, 1);
+      throw Error(context + ": field '" + key + "' must be a string");
+    }
+    v = lua_tostring(L, -1);
+  }
+  lua_pop(L, 1);
+  return v;
+}
+
+bool OptBoolField(lua_State* L, int table, const char* key, bool fallback,
+                  const std::string& context) {
+  const int type = lua_getfield(L, table, key);
+  bool v = fallback;
+  if (type != LUA_TNIL) {
+    if (type != LUA_TBOOLEAN) {
+      lua_pop(L, 1);
+      throw Error(context + ": field '" + key + "' must be true or false");
+    }
+    v = lua_toboolean(L, -1);
+  }
+  lua_pop(L, 1);
+  return v;
+}
+
+Eigen::VectorXd ToVector(lua_State* L, int index, int n, const std::string& what) {
+  index = lua_absindex(L, index);
+  if (lua_isnumber(L, index) && n > 0) return Eigen::VectorXd::Constant(n, lua_tonumber(L, index));
+  if (!lua_istable(L, index)) throw Error(what + ": expected a table of numbers");
+  const int len = static_cast<int>(lua_rawlen(L, index));
+  if (n >= 0 && len != n) {
+    throw Error(what + ": expected " + std::to_string(n) + " numbers, got " +
+                std::to_string(len));
+  }
+  Eigen::VectorXd v(len);
+  for (int i = 0; i < len; ++i) {
+    lua_rawgeti(L, index, i + 1);
+    if (!lua_isnumber(L, -1)) {
+      lua_pop(L, 1);
+      throw Error(what + ": element " + std::to_string(i + 1) + " is not a number");
+    }
+    v(i) = lua_tonumber(L, -1);
+    lua_pop(L, 1);
+  }
+  return v;
+}
+
+Eigen::VectorXd OptVectorField(lua_State* L, int table, const char* key, int n,
+                               const Eigen::VectorXd& fallback, const std::string& context) {
+  if (lua_getfield(L, table, key) == LUA_TNIL) {
+    lua_pop(L, 1);
+    return fallback;
+  }
+  try {
+    Eigen::VectorXd v = ToVector(L, -1, n, context + ": field '" + key + "'");
+    lua_pop(L, 1);
+    return v;
+  } catch (...) {
+    lua_pop(L, 1);
+    throw;
+  }
+}
+
+void PushVector(lua_State* L, const Eigen::VectorXd& v) {
+  lua_createtable(L, static_cast<int>(v.size()), 0);
+  for (int i = 0; i < v.size(); ++i) {
+    lua_pushnumber(L, v(i));
+    lua_rawseti(L, -2, i + 1);
+  }
+}
+
+void PushMatrix(lua_State* L, const Eigen::MatrixXd& m) {
+  lua_createtable(L, static_cast<int>(m.rows()), 0);
+  for (int r = 0; r < m.rows(); ++r) {
+    PushVector(L, m.row(r).transpose());
+    lua_rawseti(L, -2, r + 1);
+  }
+}
+
+}  // namespace clampsim::lua

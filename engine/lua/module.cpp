@@ -1,0 +1,85 @@
+#include <filesystem>
+
+#include "lua/bindings.h"
+#include "lua/lua_util.h"
+
+#ifndef CLAMPSIM_VERSION
+#define CLAMPSIM_VERSION "0.0.0"
+#endif
+#ifndef CLAMPSIM_DATA_DIR
+#define CLAMPSIM_DATA_DIR "."
+#endif
+
+namespace clampsim::lua {
+namespace {
+
+const char kContextKey = 0;  // its address keys the context in the registry
+
+// clampsim.param(name, default): a script parameter, overridable by `--set name=value`.
+int l_param(lua_State* L) {
+  return Guard(L, [L] {
+    const std::string name = luaL_checkstring(L, 1);
+    ScriptContext& context = GetContext(L);
+    auto it = context.sets.find(name);
+    if (it != context.sets.end()) {
+      context.used_sets.insert(name);
+      context.parameters[name] = it->second;
+      const std::string& text = it->second;
+      if (lua_stringtonumber(L, text.c_str()) == 0) {
+        if (text == "true" || text == "false")
+          lua_pushboolean(L, text == "true");
+        else
+          lua_pushstring(L, text.c_str());
+      }
+      return 1;
+    }
+    lua_settop(L, 2);
+    if (lua_isnil(L, 2)) throw Error("clampsim.param: '" + name + "' has no default and no --set");
+    context.parameters[name] = luaL_tolstring(L, 2, nullptr);
+    lua_pop(L, 1);
+    return 1;
+  });
+}
+
+int l_version(lua_State* L) {
+  lua_pushstring(L, CLAMPSIM_VERSION);
+  return 1;
+}
+
+}  // namespace
+
+ScriptContext& GetContext(lua_State* L) {
+  lua_rawgetp(L, LUA_REGISTRYINDEX, &kContextKey);
+  auto* context = static_cast<ScriptContext*>(lua_touserdata(L, -1));
+  lua_pop(L, 1);
+  if (!context) throw Error("clampsim: no script context (module used outside a script run)");
+  return *context;
+}
+
+void SetContext(lua_State* L, ScriptContext* context) {
+  lua_pushlightuserdata(L, context);
+  lua_rawsetp(L, LUA_REGISTRYINDEX, &kContextKey);
+}
+
+std::string ResolvePath(lua_State* L, const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty() || fs::path(path).is_absolute() || fs::exists(path)) return path;
+  const fs::path script_dir = fs::path(GetContext(L).script_path).parent_path();
+  if (!script_dir.empty() && fs::exists(script_dir / path)) return (script_dir / path).string();
+  const fs::path data = fs::path(CLAMPSIM_DATA_DIR) / path;
+  if (fs::exists(data)) return data.string();
+  return path;
+}
+
+int OpenModule(lua_State* L) {
+  lua_newtable(L);
+  RegisterSim(L);
+  RegisterRobot(L);
+  lua_pushcfunction(L, l_param);
+  lua_setfield(L, -2, "param");
+  lua_pushcfunction(L, l_version);
+  lua_setfield(L, -2, "version");
+  return 1;
+}
+
+}  // namespace clampsim::lua

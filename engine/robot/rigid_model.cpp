@@ -1,0 +1,148 @@
+#include "robot/rigid_model.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "common/error.h"
+#include "robot/simbody_builder.h"
+
+namespace clampsim::robot {
+
+struct RigidModel::Impl {
+  RobotDescription robot;
+  Eigen::VectorXd armature;  // (I + K_T)^-1 B, diagonal
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::Force::Gravity gravity;
+  internal::LinkTree tree;
+  mutable SimTK::State state;
+
+  void SetQ(const Eigen::VectorXd& q) const {
+    if (q.size() != static_cast<int>(tree.joint_bodies.size())) {
+      throw Error("robot '" + robot.name + "': expected " +
+                  std::to_string(tree.joint_bodies.size()) + " joint values, got " +
+                  std::to_string(q.size()));
+    }
+    for (int i = 0; i < q.size(); ++i) tree.joint_bodies[i].setOneQ(state, 0, q(i));
+    system.realize(state, SimTK::Stage::Position);
+  }
+  void SetU(const Eigen::VectorXd& u) const {
+    for (int i = 0; i < u.size(); ++i) tree.joint_bodies[i].setOneU(state, 0, u(i));
+    system.realize(state, SimTK::Stage::Velocity);
+  }
+  void CheckLink(int link) const {
+    if (link < 0 || link >= static_cast<int>(robot.links.size()))
+      throw Error("robot '" + robot.name + "': link index " + std::to_string(link) +
+                  " out of range");
+  }
+};
+
+RigidModel::RigidModel(const RobotDescription& robot, const DriveParams& drive,
+                       const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& g_W)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->robot = robot;
+  const int n = robot.num_dofs();
+  impl_->armature = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < n && i < static_cast<int>(drive.joints.size()); ++i)
+    impl_->armature(i) = drive.joints[i].B / (1 + drive.joints[i].K_T);
+  impl_->tree = internal::BuildLinkTree(robot, X_WB, &impl_->matter);
+  impl_->gravity = SimTK::Force::Gravity(impl_->forces, impl_->matter,
+                                         SimTK::Vec3(g_W.x(), g_W.y(), g_W.z()));
+  impl_->state = impl_->system.realizeTopology();
+  impl_->system.realize(impl_->state, SimTK::Stage::Position);
+}
+
+RigidModel::~RigidModel() = default;
+
+const RobotDescription& RigidModel::description() const { return impl_->robot; }
+int RigidModel::num_dofs() const { return impl_->robot.num_dofs(); }
+
+Eigen::Isometry3d RigidModel::CalcLinkPose(int link, const Eigen::VectorXd& q) const {
+  impl_->CheckLink(link);
+  impl_->SetQ(q);
+  const internal::LinkFrame& f = impl_->tree.link_frames[link];
+  const SimTK::Transform& X_WB = impl_->matter.getMobilizedBody(f.body).getBodyTransform(
+      impl_->state);
+  return internal::ToIsometry(X_WB * f.X_BL);
+}
+
+Eigen::MatrixXd RigidModel::CalcJacobian(int link, const Eigen::Vector3d& p_L,
+                                         const Eigen::VectorXd& q) const {
+  impl_->CheckLink(link);
+  impl_->SetQ(q);
+  const internal::LinkFrame& f = impl_->tree.link_frames[link];
+  const SimTK::Vec3 p_B = f.X_BL * SimTK::Vec3(p_L.x(), p_L.y(), p_L.z());
+  SimTK::Matrix JS;  // 6 x nu, rows [w; v]
+  impl_->matter.calcFrameJacobian(impl_->state, f.body, p_B, JS);
+  const int n = num_dofs();
+  Eigen::MatrixXd J(6, n);
+  for (int c = 0; c < n; ++c)
+    for (int r = 0; r < 3; ++r) {
+      J(r, c) = JS(3 + r, c);
+      J(3 + r, c) = JS(r, c);
+    }
+  return J;
+}
+
+Eigen::MatrixXd RigidModel::CalcMassMatrix(const Eigen::VectorXd& q) const {
+  impl_->SetQ(q);
+  SimTK::Matrix M;
+  impl_->matter.calcM(impl_->state, M);
+  const int n = num_dofs();
+  Eigen::MatrixXd out(n, n);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) out(r, c) = M(r, c);
+  return out;
+}
+
+Eigen::VectorXd RigidModel::CalcGravityTorques(const Eigen::VectorXd& q) const {
+  impl_->SetQ(q);
+  const int n = num_dofs();
+  // g(q) = -J^T F_gravity: the generalized force of gravity's body forces (Position stage).
+  SimTK::Vector f;
+  impl_->matter.multiplyBySystemJacobianTranspose(impl_->state, impl_->gravity.getBodyForces(
+      impl_->state), f);
+  Eigen::VectorXd g(n);
+  for (int i = 0; i < n; ++i) g(i) = -f[i];
+  return g;
+}
+
+Eigen::VectorXd RigidModel::CalcCoriolisTorques(const Eigen::VectorXd& q,
+                                                const Eigen::VectorXd& qdot) const {
+  impl_->SetQ(q);
+  impl_->SetU(qdot);
+  const int n = num_dofs();
+  SimTK::Vector residual;
+  impl_->matter.calcResidualForceIgnoringConstraints(
+      impl_->state, SimTK::Vector(n, 0.0),
+      SimTK::Vector_<SimTK::SpatialVec>(impl_->matter.getNumBodies(), SimTK::SpatialVec(
+          SimTK::Vec3(0), SimTK::Vec3(0))),
+      SimTK::Vector(n, 0.0), residual);
+  Eigen::VectorXd c(n);
+  for (int i = 0; i < n; ++i) c(i) = residual[i];
+  return c;
+}
+
+Eigen::MatrixXd RigidModel::CalcMbar(const Eigen::VectorXd& q) const {
+  Eigen::MatrixXd M = CalcMassMatrix(q);
+  M.diagonal() += impl_->armature;
+  return M;
+}
+
+Eigen::MatrixXd RigidModel::CalcLambda(int link, const Eigen::Vector3d& p_L,
+                                       const Eigen::VectorXd& q) const {
+  const Eigen::MatrixXd J = CalcJacobian(link, p_L, q);
+  const Eigen::MatrixXd Mbar = CalcMbar(q);
+  const Eigen::MatrixXd Minv_JT = Mbar.ldlt().solve(J.transpose());
+  const Eigen::MatrixXd Lambda_inv = J * Minv_JT;
+  // Near singular configurations Lambda_inv loses rank; the pseudo-inverse keeps Lambda finite.
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Lambda_inv);
+  const Eigen::VectorXd d = eig.eigenvalues();
+  Eigen::VectorXd d_inv(d.size());
+  const double tol = 1e-10 * d.cwiseAbs().maxCoeff();
+  for (int i = 0; i < d.size(); ++i) d_inv(i) = d(i) > tol ? 1 / d(i) : 0;
+  return eig.eigenvectors() * d_inv.asDiagonal() * eig.eigenvectors().transpose();
+}
+
+}  // namespace clampsim::robot

@@ -1,0 +1,76 @@
+#pragma once
+// The simulated robot (the plant): links from a RobotDescription in a Simbody system, with
+// flexible joints (thesis 2.10-2.11: one rotor body per joint, coupled by a torsional spring)
+// or rigid ones (2.9), the internal torque loop (2.12), joint-limit stops and optional joint
+// friction. It reads its signals from a Simbody State and holds the commanded joint torque
+// tau_d in a discrete state variable, so a step's command is part of the State.
+#include <memory>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "robot/drive_params.h"
+#include "robot/robot_description.h"
+
+namespace SimTK {
+class State;
+class MultibodySystem;
+class SimbodyMatterSubsystem;
+class GeneralForceSubsystem;
+}  // namespace SimTK
+
+namespace clampsim::robot {
+
+enum class JointMode { kFlexible, kRigid };
+
+struct RobotOptions {
+  JointMode joints = JointMode::kFlexible;
+  bool friction = false;           // Gaz et al. joint friction in the plant
+  bool joint_limits = true;        // compliant stops at the URDF limits
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // base pose in the world
+};
+
+class Robot {
+ public:
+  // Adds bodies and forces to the given system; call before the system's realizeTopology().
+  Robot(const RobotDescription& robot, const DriveParams& drive, const RobotOptions& options,
+        SimTK::MultibodySystem* system, SimTK::SimbodyMatterSubsystem* matter,
+        SimTK::GeneralForceSubsystem* forces);
+  ~Robot();
+  Robot(const Robot&) = delete;
+  Robot& operator=(const Robot&) = delete;
+
+  const RobotDescription& description() const;
+  const DriveParams& drive() const;
+  const RobotOptions& options() const;
+  int num_dofs() const;
+  bool flexible() const { return options().joints == JointMode::kFlexible; }
+
+  // Signals, all n-vectors in q order. In rigid mode theta = q and tau_J = tau_d.
+  Eigen::VectorXd q(const SimTK::State& s) const;
+  Eigen::VectorXd qdot(const SimTK::State& s) const;
+  Eigen::VectorXd theta(const SimTK::State& s) const;
+  Eigen::VectorXd thetadot(const SimTK::State& s) const;
+  Eigen::VectorXd tau_J(const SimTK::State& s) const;    // K (theta - q)  (2.10)
+  Eigen::VectorXd tau_m(const SimTK::State& s) const;    // motor torque of the loop (2.12)
+  Eigen::VectorXd tau_d(const SimTK::State& s) const;    // command held over the step
+  Eigen::VectorXd tau_friction(const SimTK::State& s) const;  // friction acting on the links
+  Eigen::Isometry3d CalcLinkPose(const SimTK::State& s, int link) const;  // X_WL; Position
+
+  // Sets link angles and rates; the motors are placed so that the springs carry tau_J_preload
+  // (pass g(q) to start in static equilibrium), and their rates equal the links'.
+  void SetConfiguration(SimTK::State* s, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                        const Eigen::VectorXd& tau_J_preload) const;
+  void SetMotorState(SimTK::State* s, const Eigen::VectorXd& theta,
+                     const Eigen::VectorXd& thetadot) const;
+  void SetCommandedTorque(SimTK::State* s, const Eigen::VectorXd& tau_d) const;
+
+  // Kinetic energy of links and rotors plus all potential energy (springs, gravity, stops).
+  double CalcMechanicalEnergy(const SimTK::State& s) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace clampsim::robot

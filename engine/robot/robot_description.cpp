@@ -1,0 +1,199 @@
+#include "robot/robot_description.h"
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include <Eigen/Eigenvalues>
+#include <sstream>
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "common/error.h"
+
+namespace clampsim::robot {
+namespace {
+
+namespace fs = std::filesystem;
+
+// urdfdom reports why it rejects a file through console_bridge only; collect those messages so
+// the exception can carry them instead of scattering them on stderr.
+class CollectingHandler final : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!messages.empty()) messages += "; ";
+      messages += text;
+    }
+  }
+  std::string messages;
+};
+
+Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
+                                  pose.rotation.z).normalized().toRotationMatrix();
+  X.translation() << pose.position.x, pose.position.y, pose.position.z;
+  return X;
+}
+
+std::string ResolveMesh(const std::string& urdf_path, const std::string& link,
+                        const std::string& filename) {
+  std::string name = filename;
+  if (name.rfind("file://", 0) == 0) name = name.substr(7);
+  if (name.find("://") != std::string::npos) {
+    throw Error("URDF '" + urdf_path + "': link '" + link + "' names mesh '" + filename +
+                "': only plain paths (relative to the URDF) or file:// are supported");
+  }
+  fs::path p(name);
+  if (p.is_relative()) p = fs::path(urdf_path).parent_path() / p;
+  if (!fs::exists(p)) {
+    throw Error("URDF '" + urdf_path + "': link '" + link + "' names mesh '" + filename +
+                "', which does not exist (looked for '" + p.lexically_normal().string() + "')");
+  }
+  return p.lexically_normal().string();
+}
+
+void AddGeometry(const std::string& urdf_path, const urdf::Link& link,
+                 const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin,
+                 LinkDescription* out) {
+  if (!geometry || geometry->type != urdf::Geometry::MESH) return;
+  const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
+  const std::string path = ResolveMesh(urdf_path, link.name, mesh.filename);
+  for (const auto& known : out->mesh_paths)
+    if (known == path) return;  // visual and collision usually share one file
+  out->mesh_paths.push_back(path);
+  out->X_LM.push_back(ToIsometry(origin));
+}
+
+}  // namespace
+
+int RobotDescription::FindLink(const std::string& link_name) const {
+  for (size_t i = 0; i < links.size(); ++i)
+    if (links[i].name == link_name) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotDescription::GetLinkIndex(const std::string& link_name,
+                                   const std::string& context) const {
+  const int i = FindLink(link_name);
+  if (i >= 0) return i;
+  std::string known;
+  for (const auto& l : links) known += (known.empty() ? "" : ", ") + l.name;
+  throw Error(context + ": robot '" + name + "' has no link '" + link_name + "' (links: " +
+              known + ")");
+}
+
+RobotDescription LoadUrdf(const std::string& path) {
+  {
+    std::ifstream probe(path);
+    if (!probe) throw Error("URDF file '" + path + "' not found or not readable");
+  }
+  CollectingHandler handler;
+  console_bridge::useOutputHandler(&handler);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDFFile(path);
+  } catch (const std::exception& e) {
+    handler.messages += (handler.messages.empty() ? "" : "; ") + std::string(e.what());
+  }
+  console_bridge::restorePreviousOutputHandler();
+  if (!model) {
+    throw Error("URDF file '" + path + "' is malformed: " +
+                (handler.messages.empty() ? std::string("urdfdom rejected it")
+                                          : handler.messages));
+  }
+
+  RobotDescription robot;
+  robot.name = model->getName();
+  robot.urdf_path = path;
+
+  // Depth-first walk from the root, so that parents come before children and the movable
+  // joints come out in the order of the chain.
+  std::function<int(const urdf::LinkConstSharedPtr&)> add_link =
+      [&](const urdf::LinkConstSharedPtr& link) -> int {
+    LinkDescription out;
+    out.name = link->name;
+    if (link->inertial) {
+      const auto& in = *link->inertial;
+      out.mass = in.mass;
+      const Eigen::Isometry3d X_LI = ToIsometry(in.origin);
+      Eigen::Matrix3d I_I;
+      I_I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      out.p_LoLcm_L = X_LI.translation();
+      out.I_Lcm_L = X_LI.linear() * I_I * X_LI.linear().transpose();
+      if (!(in.mass >= 0) || !out.I_Lcm_L.allFinite()) {
+        throw Error("URDF '" + path + "': link '" + link->name +
+                    "' has a negative or non-finite mass or inertia");
+      }
+      if (in.mass > 0) {
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(out.I_Lcm_L);
+        const Eigen::Vector3d d = eig.eigenvalues();
+        if (d.minCoeff() <= 0 || d(0) + d(1) < d(2) * (1 - 1e-9)) {
+          std::ostringstream msg;
+          msg << "URDF '" << path << "': link '" << link->name
+              << "' has an inertia tensor that is not physically valid (principal moments "
+              << d.transpose() << " kg m^2 must be positive and obey the triangle inequality)";
+          throw Error(msg.str());
+        }
+      }
+    }
+    for (const auto& v : link->visual_array) AddGeometry(path, *link, v->geometry, v->origin, &out);
+    for (const auto& c : link->collision_array)
+      AddGeometry(path, *link, c->geometry, c->origin, &out);
+    robot.links.push_back(out);
+    const int index = static_cast<int>(robot.links.size()) - 1;
+
+    for (const auto& joint : link->child_joints) {
+      JointDescription j;
+      j.name = joint->name;
+      switch (joint->type) {
+        case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
+        case urdf::Joint::CONTINUOUS: j.type = JointType::kContinuous; break;
+        case urdf::Joint::PRISMATIC: j.type = JointType::kPrismatic; break;
+        case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
+        default:
+          throw Error("URDF '" + path + "': joint '" + joint->name +
+                      "' has a type this simulator does not support (revolute, continuous, "
+                      "prismatic and fixed are)");
+      }
+      j.parent_link = index;
+      j.X_PJ = ToIsometry(joint->parent_to_joint_origin_transform);
+      j.axis_J << joint->axis.x, joint->axis.y, joint->axis.z;
+      if (j.type != JointType::kFixed) {
+        if (!(j.axis_J.norm() > 0)) {
+          throw Error("URDF '" + path + "': joint '" + joint->name + "' has a zero axis");
+        }
+        j.axis_J.normalize();
+      }
+      if (joint->limits && j.type != JointType::kContinuous && j.type != JointType::kFixed) {
+        j.q_min = joint->limits->lower;
+        j.q_max = joint->limits->upper;
+        if (!(j.q_min <= j.q_max)) {
+          throw Error("URDF '" + path + "': joint '" + joint->name + "' has lower limit " +
+                      std::to_string(j.q_min) + " above upper limit " + std::to_string(j.q_max));
+        }
+      }
+      if (joint->limits) {
+        j.qdot_max = joint->limits->velocity;
+        j.tau_max = joint->limits->effort;
+      }
+      if (joint->dynamics) {
+        j.friction = joint->dynamics->friction;
+        j.damping = joint->dynamics->damping;
+      }
+      const size_t joint_index = robot.joints.size();
+      robot.joints.push_back(j);
+      if (j.type != JointType::kFixed) robot.movable_joints.push_back(static_cast<int>(joint_index));
+      urdf::LinkConstSharedPtr child = model->getLink(joint->child_link_name);
+      const int child_index = add_link(child);
+      robot.joints[joint_index].child_link = child_index;
+    }
+    return index;
+  };
+  add_link(model->getRoot());
+  return robot;
+}
+
+}  // namespace clampsim::robot

@@ -1,0 +1,56 @@
+#pragma once
+// A robot as read from URDF, in our own types: what the Simbody builder and the tests need,
+// with every file reference resolved and checked. Frames: L is a link frame, P the parent link's
+// frame, J a joint frame (equal to the child link frame L at q = 0).
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace clampsim::robot {
+
+enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
+
+struct LinkDescription {
+  std::string name;
+  double mass = 0;                      // kg
+  Eigen::Vector3d p_LoLcm_L = Eigen::Vector3d::Zero();  // centre of mass in L, m
+  Eigen::Matrix3d I_Lcm_L = Eigen::Matrix3d::Zero();    // inertia about the COM, in L, kg m^2
+  std::vector<std::string> mesh_paths;  // absolute paths of the link's visual/collision meshes
+  std::vector<Eigen::Isometry3d> X_LM;  // pose of each mesh in L
+};
+
+struct JointDescription {
+  std::string name;
+  JointType type = JointType::kFixed;
+  int parent_link = -1;                 // index into RobotDescription::links
+  int child_link = -1;
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  // joint frame in the parent link
+  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();       // unit axis in J
+  double q_min = -1e30, q_max = 1e30;   // rad or m; +-1e30 when unlimited
+  double qdot_max = 0;                  // rad/s or m/s (0 = not given)
+  double tau_max = 0;                   // Nm or N (0 = not given)
+  double friction = 0;                  // URDF <dynamics friction>: Coulomb level, Nm
+  double damping = 0;                   // URDF <dynamics damping>: viscous, Nm s/rad
+};
+
+struct RobotDescription {
+  std::string name;
+  std::string urdf_path;
+  std::vector<LinkDescription> links;     // links[0] is the root
+  std::vector<JointDescription> joints;   // in depth-first order from the root
+  std::vector<int> movable_joints;        // indices into joints, in the robot's q order
+
+  int num_dofs() const { return static_cast<int>(movable_joints.size()); }
+  int FindLink(const std::string& name) const;    // -1 if absent
+  // Throws clampsim::Error naming the link and the known ones.
+  int GetLinkIndex(const std::string& name, const std::string& context) const;
+  const JointDescription& movable_joint(int i) const { return joints[movable_joints[i]]; }
+};
+
+// Reads a URDF file through urdfdom. Throws clampsim::Error naming the file (and, when urdfdom
+// says it, the reason) for a missing or malformed file, a missing mesh, or a joint type or
+// inertial this simulator does not support.
+RobotDescription LoadUrdf(const std::string& path);
+
+}  // namespace clampsim::robot

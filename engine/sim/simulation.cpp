@@ -1,0 +1,538 @@
+#include "sim/simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <Simbody.h>
+#include <nlohmann/json.hpp>
+
+#include "common/error.h"
+#include "sim/csv_log.h"
+
+namespace clampsim::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A diverging run: stops the loop with a message naming time and quantity.
+class DivergenceError : public Error {
+ public:
+  using Error::Error;
+};
+
+std::string FormatTime(double t) {
+  std::ostringstream s;
+  s.precision(6);
+  s << t;
+  return s.str();
+}
+
+const char* StatusName(RunStatus status) {
+  switch (status) {
+    case RunStatus::kNotRun: return "not_run";
+    case RunStatus::kRunning: return "running";
+    case RunStatus::kCompleted: return "completed";
+    case RunStatus::kStopped: return "stopped";
+    case RunStatus::kDiverged: return "diverged";
+    case RunStatus::kError: return "error";
+  }
+  return "unknown";
+}
+
+nlohmann::json ToJson(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
+}
+
+struct Timer {
+  double period, next;
+  Simulation::Callback fn;
+  bool once;
+};
+
+// A log column group: a signal name and how it fills its values.
+struct Signal {
+  std::string name;
+  int width;  // 1 for scalars, n for joint vectors
+  std::function<void(const Simulation&, double*)> fill;
+};
+
+}  // namespace
+
+struct Simulation::Impl {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::State default_state;
+  std::unique_ptr<SimTK::Integrator> integrator;
+  bool topology_realized = false;
+  bool state_modified = false;
+  std::vector<Timer> timers;
+  std::vector<Signal> logged;
+  std::vector<double> row;
+  int64_t log_every_steps = 1;
+  CsvLog log;
+  Clock::time_point wall_start;
+  double wall_accumulated = 0;
+  Clock::time_point last_progress;
+  bool progress_printed = false;
+
+  const SimTK::State& state() const {
+    return integrator ? integrator->getState() : default_state;
+  }
+  SimTK::State& upd_state() {
+    if (!integrator) return default_state;
+    state_modified = true;
+    return integrator->updAdvancedState();
+  }
+};
+
+Simulation::Simulation(const SimulationOptions& options)
+    : options_(options), impl_(std::make_unique<Impl>()), rng_(options.seed) {
+  if (!(options.dt > 0) || !std::isfinite(options.dt))
+    throw Error("clampsim.new: dt must be a positive number of seconds, got " +
+                FormatTime(options.dt));
+  if (!(options.duration >= 0) || !std::isfinite(options.duration))
+    throw Error("clampsim.new: duration must be a finite number >= 0 s, got " +
+                FormatTime(options.duration));
+  if (!(options.accuracy > 0 && options.accuracy < 1))
+    throw Error("clampsim.new: accuracy must be in (0, 1), got " + FormatTime(options.accuracy));
+  if (options.integrator != "rkm" && options.integrator != "rk3" && options.integrator != "rkf")
+    throw Error("clampsim.new: unknown integrator '" + options.integrator +
+                "' (known: rkm, rk3, rkf)");
+  const Eigen::Vector3d& g = options.gravity_W;
+  SimTK::Force::Gravity(impl_->forces, impl_->matter, SimTK::Vec3(g.x(), g.y(), g.z()));
+}
+
+Simulation::~Simulation() = default;
+
+double Simulation::time() const { return static_cast<double>(step_) * options_.dt; }
+
+void Simulation::AddRobot(const robot::RobotDescription& description,
+                          const robot::DriveParams& drive, const robot::RobotOptions& options) {
+  if (robot_) throw Error("sim:robot: this simulation already has a robot (one per simulation)");
+  if (impl_->topology_realized)
+    throw Error("sim:robot: add the robot before setting state or running");
+  robot_ = std::make_unique<robot::Robot>(description, drive, options, &impl_->system,
+                                          &impl_->matter, &impl_->forces);
+  model_ = std::make_unique<robot::RigidModel>(description, drive, options.X_WB,
+                                               options_.gravity_W);
+  last_tau_d_ = Eigen::VectorXd::Zero(description.num_dofs());
+}
+
+const robot::Robot& Simulation::robot() const {
+  if (!robot_) throw Error("the simulation has no robot yet: call sim:robot(urdf) first");
+  return *robot_;
+}
+
+const robot::RigidModel& Simulation::model() const {
+  robot();
+  return *model_;
+}
+
+void Simulation::EnsureStarted() {
+  if (impl_->topology_realized) return;
+  impl_->default_state = impl_->system.realizeTopology();
+  impl_->topology_realized = true;
+  impl_->system.realizeModel(impl_->default_state);
+  if (robot_) {
+    // Start at rest at q = 0 with gravity preloaded springs until the script says otherwise.
+    const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(robot_->num_dofs());
+    robot_->SetConfiguration(&impl_->default_state, q0, q0, model_->CalcGravityTorques(q0));
+  }
+}
+
+void Simulation::SetConfiguration(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                                  bool preload) {
+  EnsureStarted();
+  const Eigen::VectorXd tau = preload ? model().CalcGravityTorques(q)
+                                      : Eigen::VectorXd::Zero(robot().num_dofs());
+  robot().SetConfiguration(&impl_->upd_state(), q, qdot, tau);
+}
+
+void Simulation::SetMotorState(const Eigen::VectorXd& theta, const Eigen::VectorXd& thetadot) {
+  EnsureStarted();
+  robot().SetMotorState(&impl_->upd_state(), theta, thetadot);
+}
+
+Eigen::VectorXd Simulation::q() const { return robot().q(impl_->state()); }
+Eigen::VectorXd Simulation::qdot() const { return robot().qdot(impl_->state()); }
+Eigen::VectorXd Simulation::theta() const { return robot().theta(impl_->state()); }
+Eigen::VectorXd Simulation::thetadot() const { return robot().thetadot(impl_->state()); }
+Eigen::VectorXd Simulation::tau_J() const { return robot().tau_J(impl_->state()); }
+Eigen::VectorXd Simulation::tau_d() const { return robot().tau_d(impl_->state()); }
+double Simulation::energy() const {
+  impl_->system.realize(impl_->state(), SimTK::Stage::Dynamics);
+  return robot().CalcMechanicalEnergy(impl_->state());
+}
+
+control::JointSensors Simulation::ReadSensors() {
+  EnsureStarted();
+  const SimTK::State& s = impl_->state();
+  control::JointSensors out;
+  out.t = time();
+  out.q = robot().q(s);
+  out.qdot = robot().qdot(s);
+  out.theta = robot().theta(s);
+  out.thetadot = robot().thetadot(s);
+  out.tau_J = robot().tau_J(s);
+  auto add_noise = [this](Eigen::VectorXd* v, double sigma) {
+    if (sigma <= 0) return;
+    std::normal_distribution<double> normal(0.0, sigma);
+    for (int i = 0; i < v->size(); ++i) (*v)(i) += normal(rng_);
+  };
+  add_noise(&out.q, noise_.q);
+  add_noise(&out.qdot, noise_.qdot);
+  add_noise(&out.theta, noise_.theta);
+  add_noise(&out.tau_J, noise_.tau_J);
+  return out;
+}
+
+void Simulation::SetController(std::unique_ptr<control::JointController> controller) {
+  robot();
+  controller_ = std::move(controller);
+}
+
+void Simulation::Every(double period, Callback fn) {
+  if (!(period > 0) || !std::isfinite(period))
+    throw Error("sim:every: period must be a positive number of seconds, got " +
+                FormatTime(period));
+  impl_->timers.push_back({period, time() + period, std::move(fn), false});
+}
+
+void Simulation::At(double t, Callback fn) {
+  if (!std::isfinite(t)) throw Error("sim:at: time must be a finite number of seconds");
+  impl_->timers.push_back({0, t, std::move(fn), true});
+}
+
+std::vector<std::string> Simulation::SignalNames() {
+  return {"t",     "q",   "qdot",  "theta", "thetadot", "tau_J",  "tau_d",
+          "tau_m", "tau_f", "q_d", "e",     "energy",   "x_flange"};
+}
+
+void Simulation::Log(const std::vector<std::string>& signals, double every) {
+  if (impl_->log.is_open() || step_ > 0)
+    throw Error("sim:log: call it once, before the run starts");
+  if (!(every >= 0)) throw Error("sim:log: every must be >= 0 s");
+  robot();
+  const int n = robot_->num_dofs();
+  auto vec = [](auto getter) {
+    return [getter](const Simulation& sim, double* out) {
+      const Eigen::VectorXd v = getter(sim);
+      for (int i = 0; i < v.size(); ++i) out[i] = v(i);
+    };
+  };
+  auto target = [](const Simulation& sim) -> Eigen::VectorXd {
+    Eigen::VectorXd q_d;
+    if (sim.controller_) q_d = sim.controller_->target(sim.time());
+    if (q_d.size() == 0) q_d = Eigen::VectorXd::Constant(sim.robot().num_dofs(), std::nan(""));
+    return q_d;
+  };
+  std::vector<std::string> columns;
+  for (const std::string& name : signals) {
+    // "q.3" selects one component of a joint vector.
+    std::string base = name;
+    int component = -1;
+    const size_t dot = name.find('.');
+    if (dot != std::string::npos) {
+      base = name.substr(0, dot);
+      try {
+        component = std::stoi(name.substr(dot + 1)) - 1;
+      } catch (const std::exception&) {
+        component = -2;
+      }
+    }
+    Signal s{base, n, nullptr};
+    const SimTK::State* unused = nullptr;
+    (void)unused;
+    if (base == "t") {
+      s = {base, 1, [](const Simulation& sim, double* o) { o[0] = sim.time(); }};
+    } else if (base == "q") {
+      s.fill = vec([](const Simulation& sim) { return sim.q(); });
+    } else if (base == "qdot") {
+      s.fill = vec([](const Simulation& sim) { return sim.qdot(); });
+    } else if (base == "theta") {
+      s.fill = vec([](const Simulation& sim) { return sim.theta(); });
+    } else if (base == "thetadot") {
+      s.fill = vec([](const Simulation& sim) { return sim.thetadot(); });
+    } else if (base == "tau_J") {
+      s.fill = vec([](const Simulation& sim) { return sim.tau_J(); });
+    } else if (base == "tau_d") {
+      s.fill = vec([](const Simulation& sim) { return sim.last_tau_d_; });
+    } else if (base == "tau_m") {
+      s.fill = vec([](const Simulation& sim) { return sim.robot().tau_m(sim.impl_->state()); });
+    } else if (base == "tau_f") {
+      s.fill = vec(
+          [](const Simulation& sim) { return sim.robot().tau_friction(sim.impl_->state()); });
+    } else if (base == "q_d") {
+      s.fill = vec(target);
+    } else if (base == "e") {
+      s.fill = vec([target](const Simulation& sim) -> Eigen::VectorXd {
+        return target(sim) - sim.q();
+      });
+    } else if (base == "energy") {
+      s = {base, 1, [](const Simulation& sim, double* o) { o[0] = sim.energy(); }};
+    } else if (base == "x_flange") {
+      s = {base, 3, [](const Simulation& sim, double* o) {
+             const robot::Robot& r = sim.robot();
+             sim.impl_->system.realize(sim.impl_->state(), SimTK::Stage::Position);
+             const int link = static_cast<int>(r.description().links.size()) - 1;
+             const Eigen::Vector3d p = r.CalcLinkPose(sim.impl_->state(), link).translation();
+             for (int i = 0; i < 3; ++i) o[i] = p(i);
+           }};
+    } else {
+      std::string known;
+      for (const auto& k : SignalNames()) known += (known.empty() ? "" : ", ") + k;
+      throw Error("sim:log: unknown signal '" + name + "' (known: " + known +
+                  "; vectors also as name.i)");
+    }
+    if (component != -1) {
+      if (component < 0 || component >= s.width)
+        throw Error("sim:log: '" + name + "' has no component " + name.substr(dot + 1) +
+                    " (1 to " + std::to_string(s.width) + ")");
+      auto full = s.fill;
+      const int width = s.width;
+      s = {name, 1, [full, width, component](const Simulation& sim, double* o) {
+             std::vector<double> all(width);
+             full(sim, all.data());
+             o[0] = all[component];
+           }};
+      columns.push_back(name);
+    } else if (s.width == 1) {
+      columns.push_back(base);
+    } else {
+      for (int i = 1; i <= s.width; ++i) columns.push_back(base + "." + std::to_string(i));
+    }
+    impl_->logged.push_back(std::move(s));
+  }
+  impl_->row.assign(columns.size(), 0.0);
+  impl_->log_every_steps = std::max<int64_t>(1, std::llround(every / options_.dt));
+  if (!options_.out_dir.empty()) {
+    std::filesystem::create_directories(options_.out_dir);
+    impl_->log.Open((std::filesystem::path(options_.out_dir) / "log.csv").string(), columns);
+  }
+}
+
+void Simulation::Stop(const std::string& reason) {
+  stop_requested_ = true;
+  stop_reason_ = reason;
+}
+
+int64_t Simulation::integrator_steps() const {
+  return impl_->integrator ? impl_->integrator->getNumStepsTaken() : 0;
+}
+
+void Simulation::StepOnce() {
+  Impl& im = *impl_;
+  const double t = time();
+  // 1. Callbacks due at t_k, in the order they were registered.
+  const double eps = 1e-9 * options_.dt;
+  for (size_t i = 0; i < im.timers.size(); ++i) {
+    if (im.timers[i].next > t + eps) continue;
+    const Callback fn = im.timers[i].fn;  // a callback may add timers
+    if (im.timers[i].once) {
+      im.timers[i].next = std::numeric_limits<double>::infinity();
+    } else {
+      while (im.timers[i].next <= t + eps) im.timers[i].next += im.timers[i].period;
+    }
+    fn(*this);
+    if (stop_requested_) return;
+  }
+  // 2-3. (sensors, model) => tau_d, limited as the real robot's interface limits it.
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(robot_->num_dofs());
+  if (controller_) {
+    const control::JointSensors sensors = ReadSensors();
+    tau = controller_->CalcTorque(sensors, *model_);
+    if (tau.size() != robot_->num_dofs() || !tau.allFinite()) {
+      std::ostringstream msg;
+      msg << "controller '" << controller_->name() << "' returned an invalid torque at t = "
+          << FormatTime(t) << " s (" << tau.size() << " values, expected "
+          << robot_->num_dofs() << ", all finite)";
+      throw Error(msg.str());
+    }
+  }
+  const double rate_step = robot_->drive().tau_rate_max * options_.dt;
+  for (int i = 0; i < tau.size(); ++i) {
+    const double tau_max = robot_->description().movable_joint(i).tau_max;
+    if (tau_max > 0) tau(i) = std::clamp(tau(i), -tau_max, tau_max);
+    if (rate_step > 0 && step_ > 0)
+      tau(i) = std::clamp(tau(i), last_tau_d_(i) - rate_step, last_tau_d_(i) + rate_step);
+  }
+  last_tau_d_ = tau;
+  // 4. Log row at t_k.
+  if (im.log.is_open() && step_ % im.log_every_steps == 0) {
+    double* out = im.row.data();
+    for (const Signal& s : im.logged) {
+      s.fill(*this, out);
+      out += s.width;
+    }
+    im.log.Row(im.row);
+  }
+  // 5. Hold tau_d over the step and integrate. Changing a state variable is a discontinuity
+  //    for the integrator, so it is told to restart from the modified state.
+  robot_->SetCommandedTorque(&im.integrator->updAdvancedState(), tau);
+  im.integrator->reinitialize(SimTK::Stage::Dynamics, false);
+  im.state_modified = false;
+  const double t_next = static_cast<double>(step_ + 1) * options_.dt;
+  while (im.integrator->getTime() < t_next) im.integrator->stepTo(t_next);
+  ++step_;
+  // 6. Divergence.
+  CheckDivergence();
+}
+
+void Simulation::CheckDivergence() {
+  const SimTK::State& s = impl_->state();
+  const Eigen::VectorXd q = robot_->q(s), qd = robot_->qdot(s);
+  const Eigen::VectorXd th = robot_->theta(s), thd = robot_->thetadot(s);
+  auto fail = [&](const std::string& what) {
+    throw DivergenceError("simulation diverged at t = " + FormatTime(time()) + " s: " + what);
+  };
+  for (int i = 0; i < q.size(); ++i) {
+    const std::string j = std::to_string(i + 1);
+    if (!std::isfinite(q(i)) || !std::isfinite(th(i))) fail("q." + j + " or theta." + j + " is NaN");
+    if (!std::isfinite(qd(i)) || std::abs(qd(i)) > options_.max_speed) {
+      fail("qdot." + j + " = " + FormatTime(qd(i)) + " rad/s exceeds the bound " +
+           FormatTime(options_.max_speed) + " rad/s");
+    }
+    if (!std::isfinite(thd(i)) || std::abs(thd(i)) > options_.max_speed) {
+      fail("thetadot." + j + " = " + FormatTime(thd(i)) + " rad/s exceeds the bound " +
+           FormatTime(options_.max_speed) + " rad/s");
+    }
+  }
+  // Energy grows only when something goes wrong; checking it is cheap relative to a step
+  // but not free, so do it every 100 steps.
+  if (step_ % 100 == 0) {
+    impl_->system.realize(s, SimTK::Stage::Dynamics);
+    const double ke = impl_->system.calcKineticEnergy(s);
+    if (!std::isfinite(ke) || ke > options_.max_energy)
+      fail("kinetic energy " + FormatTime(ke) + " J exceeds the bound " +
+           FormatTime(options_.max_energy) + " J");
+  }
+}
+
+void Simulation::Step(int64_t n) {
+  robot();
+  EnsureStarted();
+  Impl& im = *impl_;
+  if (!im.integrator) {
+    switch (options_.integrator[2]) {
+      case 'f':
+        im.integrator = std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(im.system);
+        break;
+      case '3':
+        im.integrator = std::make_unique<SimTK::RungeKutta3Integrator>(im.system);
+        break;
+      default:
+        im.integrator = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(im.system);
+    }
+    im.integrator->setAccuracy(options_.accuracy);
+    im.integrator->setAllowInterpolation(false);  // land exactly on each control instant
+    im.integrator->setMaximumStepSize(options_.dt);
+    im.default_state.setTime(time());
+    im.integrator->initialize(im.default_state);
+    im.wall_start = Clock::now();
+    im.last_progress = im.wall_start;
+  }
+  status_ = RunStatus::kRunning;
+  const Clock::time_point start = Clock::now();
+  try {
+    for (int64_t k = 0; k < n && !stop_requested_; ++k) {
+      StepOnce();
+      if (options_.progress && (step_ & 63) == 0) {
+        const Clock::time_point now = Clock::now();
+        const double wall = std::chrono::duration<double>(now - im.wall_start).count();
+        if (wall > 2.0 &&
+            std::chrono::duration<double>(now - im.last_progress).count() > 0.25) {
+          im.last_progress = now;
+          const double rtf = time() / std::max(wall, 1e-9);
+          std::fprintf(stderr, "\rclampsim: t = %.2f / %.2f s, RTF %.1f, ETA %.0f s   ",
+                       time(), options_.duration, rtf,
+                       (options_.duration - time()) / std::max(rtf, 1e-9));
+          im.progress_printed = true;
+        }
+      }
+    }
+  } catch (...) {
+    wall_time_ += std::chrono::duration<double>(Clock::now() - start).count();
+    throw;
+  }
+  wall_time_ += std::chrono::duration<double>(Clock::now() - start).count();
+  status_ = stop_requested_ ? RunStatus::kStopped : RunStatus::kNotRun;
+}
+
+void Simulation::Run() {
+  const int64_t total = std::llround(options_.duration / options_.dt);
+  try {
+    Step(std::max<int64_t>(0, total - step_));
+  } catch (const DivergenceError& e) {
+    Finish(RunStatus::kDiverged, e.what());
+    throw;
+  } catch (const std::exception& e) {
+    Finish(RunStatus::kError, e.what());
+    throw;
+  }
+  if (impl_->progress_printed) std::fprintf(stderr, "\n");
+  if (stop_requested_)
+    Finish(RunStatus::kStopped, stop_reason_);
+  else
+    Finish(RunStatus::kCompleted, "reached the duration");
+}
+
+void Simulation::Finish(RunStatus status, const std::string& reason) {
+  if (finished_) return;
+  finished_ = true;
+  status_ = status;
+  stop_reason_ = reason;
+  impl_->log.Close();
+  WriteSummary();
+}
+
+void Simulation::Record(const std::string& key, double value) {
+  results_[key] = value;
+  if (finished_) WriteSummary();  // figures computed after the run still reach the summary
+}
+
+void Simulation::WriteSummary() const {
+  if (options_.out_dir.empty()) return;
+  nlohmann::ordered_json j;
+  j["script"] = options_.script;
+  j["status"] = StatusName(status_);
+  j["reason"] = stop_reason_;
+  j["parameters"] = options_.parameters;
+  j["seed"] = options_.seed;
+  j["dt"] = options_.dt;
+  j["duration"] = options_.duration;
+  j["t_end"] = time();
+  j["steps"] = step_;
+  j["wall_time_s"] = wall_time_;
+  j["rtf"] = wall_time_ > 0 ? time() / wall_time_ : 0.0;
+  j["integrator"] = {{"method", options_.integrator},
+                     {"accuracy", options_.accuracy},
+                     {"steps", integrator_steps()}};
+  if (robot_) {
+    j["robot"] = {{"name", robot_->description().name},
+                  {"urdf", robot_->description().urdf_path},
+                  {"joints", robot_->flexible() ? "flexible" : "rigid"},
+                  {"friction", robot_->options().friction}};
+    if (impl_->topology_realized) {
+      j["final"] = {{"q", ToJson(q())},
+                    {"qdot", ToJson(qdot())},
+                    {"theta", ToJson(theta())},
+                    {"tau_J", ToJson(tau_J())}};
+    }
+  }
+  j["results"] = results_;
+  if (impl_->log.path().size()) j["log"] = impl_->log.path();
+  std::filesystem::create_directories(options_.out_dir);
+  const std::string path = (std::filesystem::path(options_.out_dir) / "summary.json").string();
+  std::ofstream out(path);
+  if (!out) throw Error("cannot write '" + path + "'");
+  out << j.dump(2) << "\n";
+}
+
+}  // namespace clampsim::sim

@@ -1,0 +1,133 @@
+#pragma once
+// Simulation: owns the Simbody system, the robot (plant), its controller's model and
+// controller, and the fixed-period control loop over an error-controlled integrator. One
+// control step, t_k -> t_k + dt:
+//   1. callbacks due at t_k run (user scripts may change targets or stop the run);
+//   2. (plant state) => sensors: q, qdot, theta, thetadot, tau_J, with seeded Gaussian noise;
+//   3. (sensors, model) => tau_d from the controller, limited to |tau| <= tau_max and
+//      |d tau / dt| <= tau_rate_max;
+//   4. the log row for t_k is written (state at t_k and the command computed from it);
+//   5. tau_d is held in the State and Simbody integrates to t_k + dt; the drive force
+//      (flexible coupling, torque loop, friction, limits) acts at every integrator stage;
+//   6. divergence checks (NaN, speed, energy) stop the run with the time and the quantity.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "control/joint_controllers.h"
+#include "robot/rigid_model.h"
+#include "robot/robot.h"
+
+namespace clampsim::sim {
+
+struct SimulationOptions {
+  double dt = 1e-3;          // control period, s
+  double duration = 10;      // s
+  uint64_t seed = 1;
+  std::string out_dir;       // empty: no files are written
+  std::string integrator = "rkm";  // rkm (RungeKuttaMerson), rk3, rkf (RungeKuttaFeldberg)
+  double accuracy = 1e-3;    // integrator relative accuracy
+  Eigen::Vector3d gravity_W = Eigen::Vector3d(0, 0, -9.81);
+  double max_speed = 100;    // rad/s; a faster joint means the run diverged
+  double max_energy = 1e5;   // J; more mechanical energy means the run diverged
+  bool progress = false;     // one progress line on stderr
+  std::string script;        // for the summary
+  std::map<std::string, std::string> parameters;  // for the summary
+};
+
+struct SensorNoise {  // standard deviations of additive Gaussian noise
+  double q = 0, qdot = 0, theta = 0, tau_J = 0;
+};
+
+enum class RunStatus { kNotRun, kRunning, kCompleted, kStopped, kDiverged, kError };
+
+class Simulation {
+ public:
+  using Callback = std::function<void(Simulation&)>;
+
+  explicit Simulation(const SimulationOptions& options);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  const SimulationOptions& options() const { return options_; }
+  double time() const;
+  int64_t step_count() const { return step_; }
+
+  // Adds the robot (one per simulation). The controller's model gets the same description and
+  // drive parameters.
+  void AddRobot(const robot::RobotDescription& robot, const robot::DriveParams& drive,
+                const robot::RobotOptions& options);
+  bool has_robot() const { return robot_ != nullptr; }
+  const robot::Robot& robot() const;
+  const robot::RigidModel& model() const;
+
+  // Robot state between steps (before or during a run, from callbacks).
+  void SetConfiguration(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, bool preload);
+  void SetMotorState(const Eigen::VectorXd& theta, const Eigen::VectorXd& thetadot);
+  Eigen::VectorXd q() const;
+  Eigen::VectorXd qdot() const;
+  Eigen::VectorXd theta() const;
+  Eigen::VectorXd thetadot() const;
+  Eigen::VectorXd tau_J() const;
+  Eigen::VectorXd tau_d() const;
+  double energy() const;
+  control::JointSensors ReadSensors();  // with noise: what a controller would see now
+
+  void SetController(std::unique_ptr<control::JointController> controller);
+  control::JointController* controller() { return controller_.get(); }
+  void SetNoise(const SensorNoise& noise) { noise_ = noise; }
+
+  // Callbacks: every `period` s starting at t = period, or once at the first step t_k >= t.
+  void Every(double period, Callback fn);
+  void At(double t, Callback fn);
+
+  // Log columns by signal name (see SignalNames()); vectors expand to name.1 ... name.n.
+  void Log(const std::vector<std::string>& signals, double every = 0);
+  static std::vector<std::string> SignalNames();
+  // A named figure for summary.json ("results"), set by scripts.
+  void Record(const std::string& key, double value);
+
+  // Runs to the duration (or until stopped); Step runs n control steps. Both write the log;
+  // Run also writes summary.json. Errors are recorded in the summary and re-thrown.
+  void Run();
+  void Step(int64_t n);
+  void Stop(const std::string& reason);
+  // Writes summary.json and closes the log; later calls do nothing. Run() calls it.
+  void Finish(RunStatus status, const std::string& reason);
+  RunStatus status() const { return status_; }
+  const std::string& stop_reason() const { return stop_reason_; }
+  double wall_time() const { return wall_time_; }
+  int64_t integrator_steps() const;
+
+ private:
+  struct Impl;
+  void EnsureStarted();
+  void WriteSummary() const;
+  void StepOnce();
+  void CheckDivergence();
+
+  SimulationOptions options_;
+  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<robot::Robot> robot_;
+  std::unique_ptr<robot::RigidModel> model_;
+  std::unique_ptr<control::JointController> controller_;
+  SensorNoise noise_;
+  std::mt19937_64 rng_;
+  int64_t step_ = 0;
+  bool stop_requested_ = false;
+  bool finished_ = false;
+  RunStatus status_ = RunStatus::kNotRun;
+  std::string stop_reason_;
+  double wall_time_ = 0;
+  std::map<std::string, double> results_;
+  Eigen::VectorXd last_tau_d_;
+};
+
+}  // namespace clampsim::sim
