@@ -191,7 +191,7 @@ int BenchSim() {
     const double wall = RunBareSimbody(flex_run.sim_time, 1e-3, &q_bare);
     bare.push_back(flex_run.sim_time / wall);
   }
-  const ScriptRun tight = RunDefault(tmp / "tight", {{"accuracy", "1e-8"}});
+  const ScriptRun tight = RunDefault(tmp / "tight", {{"accuracy", "1e-10"}, {"max_step", "1e-4"}});
   const auto q_default = ReadQ(fs::path(flex_run.out_dir) / "log.csv");
   const auto q_tight = ReadQ(fs::path(tight.out_dir) / "log.csv");
   double q_error = 0;
@@ -214,7 +214,7 @@ int BenchSim() {
   std::printf("%-34s %10.2f\n", "clampsim, flexible joints", rtf_flexible);
   std::printf("%-34s %10.2f\n", "clampsim, rigid joints", rtf_rigid);
   std::printf("%-34s %10.2f\n", "bare Simbody loop, flexible", rtf_bare);
-  std::printf("\nmax |q - q_tight| over the run (tight: accuracy 1e-8): %.3g rad\n", q_error);
+  std::printf("\nmax |q - q_tight| over the run (tight: accuracy 1e-10, steps <= 0.1 ms): %.3g rad\n", q_error);
   std::printf("max |q_final bare - q_final clampsim|: %.3g rad\n\n", bare_diff);
   std::printf("rtf_flexible: %.2f\n", rtf_flexible);
   std::printf("rtf_rigid: %.2f\n", rtf_rigid);

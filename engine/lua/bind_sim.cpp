@@ -44,8 +44,8 @@ int l_new(lua_State* L) {
     if (lua_isnoneornil(L, 1)) lua_newtable(L);
     luaL_checktype(L, 1, LUA_TTABLE);
     CheckKeys(L, 1,
-              {"dt", "duration", "seed", "out", "integrator", "accuracy", "gravity", "max_speed",
-               "progress"},
+              {"dt", "duration", "seed", "out", "integrator", "accuracy", "max_step", "gravity",
+               "max_speed", "progress"},
               ctx);
     ScriptContext& context = GetContext(L);
     sim::SimulationOptions o;
@@ -55,6 +55,8 @@ int l_new(lua_State* L) {
     if (!(seed >= 0) || seed != std::floor(seed)) throw Error(ctx + ": seed must be an integer >= 0");
     o.seed = static_cast<uint64_t>(seed);
     o.accuracy = SetOr(context, "accuracy", OptNumberField(L, 1, "accuracy", o.accuracy, ctx));
+    o.max_step = SetOr(context, "max_step", OptNumberField(L, 1, "max_step", o.max_step, ctx));
+    if (!(o.max_step >= 0)) throw Error(ctx + ": max_step must be >= 0 s");
     o.max_speed = OptNumberField(L, 1, "max_speed", o.max_speed, ctx);
     o.integrator = OptStringField(L, 1, "integrator", o.integrator, ctx);
     if (context.sets.count("integrator")) {

@@ -24,7 +24,12 @@ struct RigidModel::Impl {
                   std::to_string(tree.joint_bodies.size()) + " joint values, got " +
                   std::to_string(q.size()));
     }
-    for (int i = 0; i < q.size(); ++i) tree.joint_bodies[i].setOneQ(state, 0, q(i));
+    // Controllers ask several queries at one q per step: setting an unchanged q would
+    // invalidate the realized kinematics for nothing.
+    bool same = true;
+    for (int i = 0; i < q.size() && same; ++i) same = tree.joint_bodies[i].getOneQ(state, 0) == q(i);
+    if (!same)
+      for (int i = 0; i < q.size(); ++i) tree.joint_bodies[i].setOneQ(state, 0, q(i));
     system.realize(state, SimTK::Stage::Position);
   }
   void SetU(const Eigen::VectorXd& u) const {

@@ -1,5 +1,6 @@
 #include "robot/robot.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Simbody.h>
@@ -18,21 +19,38 @@ double GazFriction(const JointDriveParams& p, double qdot) {
 }
 
 // All joint-level forces of the drive in one element, evaluated at every integrator stage:
-// the flexible coupling K (theta - q) + D (thetadot - qdot) (2.10-2.11), the torque loop
-// tau_m = tau_d - K_T (tau - tau_d) - K_S taudot (2.12) acting on the rotor, the rigid-mode
-// direct torque, and plant friction on the link side.
+// the flexible coupling K (theta - q) + D (thetadot - qdot) (2.10), the rotor dynamics
+// B thetaddot = tau_m - tau_spring (2.11) with the torque loop
+// tau_m = tau_d - K_T (tau - tau_d) - K_S taudot (2.12), the rigid-mode direct torque, plant
+// friction on the link side, and compliant joint-limit stops.
+//
+// Spong's reduced model has the rotors spin about axes fixed in the link before them, with no
+// gyroscopic coupling: each rotor is a 1-DOF inertia B. Its angle and rate are therefore kept as
+// continuous auxiliary states (Simbody z) of this force rather than as extra bodies: the same
+// dynamics, integrated by the same error-controlled integrator, without growing the multibody
+// tree (rotor bodies cost about 28% of a dynamics evaluation of the Panda).
 class DriveForce final : public SimTK::Force::Custom::Implementation {
  public:
-  DriveForce(const SimTK::GeneralForceSubsystem& forces, const DriveParams& drive,
-             const RobotOptions& options, std::vector<SimTK::MobilizedBody> links,
-             std::vector<SimTK::MobilizedBody> rotors)
+  DriveForce(const SimTK::GeneralForceSubsystem& forces, const RobotDescription& robot,
+             const DriveParams& drive, const RobotOptions& options,
+             std::vector<SimTK::MobilizedBody> links)
       : forces_(forces), drive_(drive), options_(options), links_(std::move(links)),
-        rotors_(std::move(rotors)) {}
+        n_(static_cast<int>(links_.size())), q_min_(n_), q_max_(n_) {
+    for (int i = 0; i < n_; ++i) {
+      const JointDescription& j = robot.movable_joint(i);
+      const bool limited = options.joint_limits && j.type != JointType::kContinuous &&
+                           j.q_max < 1e29;
+      q_min_[i] = limited ? j.q_min : -SimTK::Infinity;
+      q_max_[i] = limited ? j.q_max : SimTK::Infinity;
+    }
+  }
+
+  bool flexible() const { return options_.joints == JointMode::kFlexible; }
 
   void realizeTopology(SimTK::State& state) const override {
     tau_d_index_ = forces_.allocateDiscreteVariable(
-        state, SimTK::Stage::Dynamics,
-        new SimTK::Value<SimTK::Vector>(SimTK::Vector(static_cast<int>(links_.size()), 0.0)));
+        state, SimTK::Stage::Dynamics, new SimTK::Value<SimTK::Vector>(SimTK::Vector(n_, 0.0)));
+    if (flexible()) z_index_ = forces_.allocateZ(state, SimTK::Vector(2 * n_, 0.0));
   }
 
   const SimTK::Vector& GetTauD(const SimTK::State& s) const {
@@ -44,47 +62,89 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
                forces_.updDiscreteVariable(*s, tau_d_index_))
         .upd();
   }
-
-  double SpringTorque(const SimTK::State& s, int i) const {  // tau_J incl. damping
-    const JointDriveParams& p = drive_.joints[i];
-    return p.K * (rotors_[i].getOneQ(s, 0) - links_[i].getOneQ(s, 0)) +
-           p.D * (rotors_[i].getOneU(s, 0) - links_[i].getOneU(s, 0));
+  // Rotor angle theta_i and rate thetadot_i: z = [theta; thetadot].
+  double Theta(const SimTK::State& s, int i) const { return forces_.getZ(s)[z_index_ + i]; }
+  double ThetaDot(const SimTK::State& s, int i) const {
+    return forces_.getZ(s)[z_index_ + n_ + i];
   }
-  double MotorTorque(const SimTK::State& s, int i) const {
+  void SetRotor(SimTK::State* s, int i, double theta, double thetadot) const {
+    SimTK::Vector& z = forces_.updZ(*s);
+    z[z_index_ + i] = theta;
+    z[z_index_ + n_ + i] = thetadot;
+  }
+
+  double JointTorque(const SimTK::State& s, int i) const {  // tau_J = K (theta - q)
+    return drive_.joints[i].K * (Theta(s, i) - links_[i].getOneQ(s, 0));
+  }
+  double SpringTorque(const SimTK::State& s, int i) const {
     const JointDriveParams& p = drive_.joints[i];
-    const double tau = p.K * (rotors_[i].getOneQ(s, 0) - links_[i].getOneQ(s, 0));
-    const double tau_dot = p.K * (rotors_[i].getOneU(s, 0) - links_[i].getOneU(s, 0));
-    const double tau_d = GetTauD(s)[i];
+    return JointTorque(s, i) + p.D * (ThetaDot(s, i) - links_[i].getOneU(s, 0));
+  }
+  double MotorTorque(const SimTK::State& s, int i, double tau_d) const {
+    const JointDriveParams& p = drive_.joints[i];
+    const double tau = JointTorque(s, i);
+    const double tau_dot = p.K * (ThetaDot(s, i) - links_[i].getOneU(s, 0));
     return tau_d - p.K_T * (tau - tau_d) - p.K_S * tau_dot;  // (2.12)
   }
   double FrictionTorque(const SimTK::State& s, int i) const {
     return options_.friction ? -GazFriction(drive_.joints[i], links_[i].getOneU(s, 0)) : 0.0;
   }
+  // Hunt-Crossley style stop: k x (1 + c xdot) into the stop, never pulling.
+  double LimitTorque(double q, double qdot, int i) const {
+    if (q > q_max_[i]) {
+      const double x = q - q_max_[i];
+      return -drive_.limit_stiffness * x * std::max(0.0, 1 + drive_.limit_dissipation * qdot);
+    }
+    if (q < q_min_[i]) {
+      const double x = q_min_[i] - q;
+      return drive_.limit_stiffness * x * std::max(0.0, 1 - drive_.limit_dissipation * qdot);
+    }
+    return 0;
+  }
 
+  // (q, u, z, tau_d) => link mobility forces
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
     const SimTK::Vector& tau_d = GetTauD(s);
-    for (size_t j = 0; j < links_.size(); ++j) {
-      const int i = static_cast<int>(j);
-      double tau_link = FrictionTorque(s, i);
-      if (rotors_.empty()) {
-        tau_link += tau_d[i];
-      } else {
-        const double spring = SpringTorque(s, i);
-        tau_link += spring;
-        rotors_[i].applyOneMobilityForce(s, 0, MotorTorque(s, i) - spring, mobility_forces);
-      }
-      links_[i].applyOneMobilityForce(s, 0, tau_link, mobility_forces);
+    for (int i = 0; i < n_; ++i) {
+      const double q = links_[i].getOneQ(s, 0), qdot = links_[i].getOneU(s, 0);
+      double tau = FrictionTorque(s, i) + LimitTorque(q, qdot, i);
+      tau += flexible() ? SpringTorque(s, i) : tau_d[i];
+      links_[i].applyOneMobilityForce(s, 0, tau, mobility_forces);
+    }
+  }
+
+  // (q, u, z, tau_d) => zdot: the rotors' equations (2.11, 2.12).
+  void realizeAcceleration(const SimTK::State& s) const override {
+    if (!flexible()) return;
+    const SimTK::Vector& tau_d = GetTauD(s);
+    SimTK::Vector& zdot = forces_.updZDot(s);
+    for (int i = 0; i < n_; ++i) {
+      zdot[z_index_ + i] = ThetaDot(s, i);
+      zdot[z_index_ + n_ + i] =
+          (MotorTorque(s, i, tau_d[i]) - SpringTorque(s, i)) / drive_.joints[i].B;
     }
   }
 
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
     double pe = 0;
-    for (size_t j = 0; j < rotors_.size(); ++j) {
-      const double dq = rotors_[j].getOneQ(s, 0) - links_[j].getOneQ(s, 0);
-      pe += 0.5 * drive_.joints[j].K * dq * dq;
+    for (int i = 0; i < n_; ++i) {
+      const double q = links_[i].getOneQ(s, 0);
+      if (flexible()) {
+        const double dq = Theta(s, i) - q;
+        pe += 0.5 * drive_.joints[i].K * dq * dq;
+      }
+      const double x = q > q_max_[i] ? q - q_max_[i] : q < q_min_[i] ? q_min_[i] - q : 0.0;
+      pe += 0.5 * drive_.limit_stiffness * x * x;
     }
     return pe;
+  }
+
+  double RotorKineticEnergy(const SimTK::State& s) const {
+    double ke = 0;
+    if (!flexible()) return ke;
+    for (int i = 0; i < n_; ++i) ke += 0.5 * drive_.joints[i].B * ThetaDot(s, i) * ThetaDot(s, i);
+    return ke;
   }
 
   bool dependsOnlyOnPositions() const override { return false; }
@@ -94,8 +154,10 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
   const DriveParams drive_;
   const RobotOptions options_;
   const std::vector<SimTK::MobilizedBody> links_;
-  const std::vector<SimTK::MobilizedBody> rotors_;
+  const int n_;
+  std::vector<double> q_min_, q_max_;
   mutable SimTK::DiscreteVariableIndex tau_d_index_;
+  mutable SimTK::ZIndex z_index_;
 };
 
 }  // namespace
@@ -107,14 +169,20 @@ struct Robot::Impl {
   SimTK::MultibodySystem* system = nullptr;
   SimTK::SimbodyMatterSubsystem* matter = nullptr;
   internal::LinkTree tree;
-  std::vector<SimTK::MobilizedBody> rotors;
   const DriveForce* drive_force = nullptr;
 
-  Eigen::VectorXd Read(const SimTK::State& s, const std::vector<SimTK::MobilizedBody>& bodies,
-                       bool rate) const {
-    Eigen::VectorXd v(bodies.size());
-    for (size_t i = 0; i < bodies.size(); ++i)
-      v(static_cast<int>(i)) = rate ? bodies[i].getOneU(s, 0) : bodies[i].getOneQ(s, 0);
+  Eigen::VectorXd ReadLinks(const SimTK::State& s, bool rate) const {
+    const int n = robot.num_dofs();
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i)
+      v(i) = rate ? tree.joint_bodies[i].getOneU(s, 0) : tree.joint_bodies[i].getOneQ(s, 0);
+    return v;
+  }
+  Eigen::VectorXd ReadRotors(const SimTK::State& s, bool rate) const {
+    const int n = robot.num_dofs();
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i)
+      v(i) = rate ? drive_force->ThetaDot(s, i) : drive_force->Theta(s, i);
     return v;
   }
   void CheckSize(const Eigen::VectorXd& v, const char* what) const {
@@ -143,33 +211,17 @@ Robot::Robot(const RobotDescription& robot, const DriveParams& drive, const Robo
   impl_->matter = matter;
   impl_->tree = internal::BuildLinkTree(robot, options.X_WB, matter);
 
-  if (options.joints == JointMode::kFlexible) {
-    // Spong's reduced model: each rotor spins about a Ground-fixed axis through its centre of
-    // mass, so it adds only B about its axis and no gravity or gyroscopic coupling. A thin
-    // disc (B/2, B/2, B) satisfies Simbody's inertia triangle inequality.
-    for (int i = 0; i < n; ++i) {
-      const double B = drive.joints[i].B;
-      SimTK::Body::Rigid rotor(
-          SimTK::MassProperties(1.0, SimTK::Vec3(0), SimTK::Inertia(B / 2, B / 2, B)));
-      impl_->rotors.push_back(
-          SimTK::MobilizedBody::Pin(matter->updGround(), SimTK::Transform(), rotor,
-                                    SimTK::Transform()));
+  for (int i = 0; i < n; ++i) {
+    const JointDriveParams& p = drive.joints[i];
+    if (options.joints == JointMode::kFlexible && !(p.K > 0 && p.B > 0)) {
+      throw Error("drive parameters '" + drive.source + "': joint '" +
+                  robot.movable_joint(i).name + "' needs K > 0 and B > 0 for flexible joints");
     }
   }
   auto* drive_force =
-      new DriveForce(*forces, drive, options, impl_->tree.joint_bodies, impl_->rotors);
+      new DriveForce(*forces, robot, drive, options, impl_->tree.joint_bodies);
   SimTK::Force::Custom(*forces, drive_force);
   impl_->drive_force = drive_force;
-
-  if (options.joint_limits) {
-    for (int i = 0; i < n; ++i) {
-      const JointDescription& j = robot.movable_joint(i);
-      if (j.type == JointType::kContinuous || j.q_max >= 1e29) continue;
-      SimTK::Force::MobilityLinearStop(*forces, impl_->tree.joint_bodies[i],
-                                       SimTK::MobilizerQIndex(0), drive.limit_stiffness,
-                                       drive.limit_dissipation, j.q_min, j.q_max);
-    }
-  }
 }
 
 Robot::~Robot() = default;
@@ -179,30 +231,25 @@ const DriveParams& Robot::drive() const { return impl_->drive; }
 const RobotOptions& Robot::options() const { return impl_->options; }
 int Robot::num_dofs() const { return impl_->robot.num_dofs(); }
 
-Eigen::VectorXd Robot::q(const SimTK::State& s) const {
-  return impl_->Read(s, impl_->tree.joint_bodies, false);
-}
-Eigen::VectorXd Robot::qdot(const SimTK::State& s) const {
-  return impl_->Read(s, impl_->tree.joint_bodies, true);
-}
+Eigen::VectorXd Robot::q(const SimTK::State& s) const { return impl_->ReadLinks(s, false); }
+Eigen::VectorXd Robot::qdot(const SimTK::State& s) const { return impl_->ReadLinks(s, true); }
 Eigen::VectorXd Robot::theta(const SimTK::State& s) const {
-  return flexible() ? impl_->Read(s, impl_->rotors, false) : q(s);
+  return flexible() ? impl_->ReadRotors(s, false) : q(s);
 }
 Eigen::VectorXd Robot::thetadot(const SimTK::State& s) const {
-  return flexible() ? impl_->Read(s, impl_->rotors, true) : qdot(s);
+  return flexible() ? impl_->ReadRotors(s, true) : qdot(s);
 }
 Eigen::VectorXd Robot::tau_J(const SimTK::State& s) const {
   if (!flexible()) return tau_d(s);
   Eigen::VectorXd tau(num_dofs());
-  for (int i = 0; i < num_dofs(); ++i)
-    tau(i) = impl_->drive.joints[i].K * (impl_->rotors[i].getOneQ(s, 0) -
-                                         impl_->tree.joint_bodies[i].getOneQ(s, 0));
+  for (int i = 0; i < num_dofs(); ++i) tau(i) = impl_->drive_force->JointTorque(s, i);
   return tau;
 }
 Eigen::VectorXd Robot::tau_m(const SimTK::State& s) const {
   if (!flexible()) return tau_d(s);
+  const SimTK::Vector& tau_d = impl_->drive_force->GetTauD(s);
   Eigen::VectorXd tau(num_dofs());
-  for (int i = 0; i < num_dofs(); ++i) tau(i) = impl_->drive_force->MotorTorque(s, i);
+  for (int i = 0; i < num_dofs(); ++i) tau(i) = impl_->drive_force->MotorTorque(s, i, tau_d[i]);
   return tau;
 }
 Eigen::VectorXd Robot::tau_d(const SimTK::State& s) const {
@@ -232,10 +279,9 @@ void Robot::SetConfiguration(SimTK::State* s, const Eigen::VectorXd& q,
   }
   if (!flexible()) return;
   impl_->CheckSize(tau_J_preload, "set_q (preload)");
-  for (int i = 0; i < num_dofs(); ++i) {
-    impl_->rotors[i].setOneQ(*s, 0, q(i) + tau_J_preload(i) / impl_->drive.joints[i].K);
-    impl_->rotors[i].setOneU(*s, 0, qdot(i));
-  }
+  for (int i = 0; i < num_dofs(); ++i)
+    impl_->drive_force->SetRotor(s, i, q(i) + tau_J_preload(i) / impl_->drive.joints[i].K,
+                                 qdot(i));
 }
 
 void Robot::SetMotorState(SimTK::State* s, const Eigen::VectorXd& theta,
@@ -243,10 +289,7 @@ void Robot::SetMotorState(SimTK::State* s, const Eigen::VectorXd& theta,
   if (!flexible()) throw Error("set_theta: the robot has rigid joints, there are no motors");
   impl_->CheckSize(theta, "set_theta");
   impl_->CheckSize(thetadot, "set_theta (thetadot)");
-  for (int i = 0; i < num_dofs(); ++i) {
-    impl_->rotors[i].setOneQ(*s, 0, theta(i));
-    impl_->rotors[i].setOneU(*s, 0, thetadot(i));
-  }
+  for (int i = 0; i < num_dofs(); ++i) impl_->drive_force->SetRotor(s, i, theta(i), thetadot(i));
 }
 
 void Robot::SetCommandedTorque(SimTK::State* s, const Eigen::VectorXd& tau_d) const {
@@ -256,7 +299,7 @@ void Robot::SetCommandedTorque(SimTK::State* s, const Eigen::VectorXd& tau_d) co
 }
 
 double Robot::CalcMechanicalEnergy(const SimTK::State& s) const {
-  return impl_->system->calcEnergy(s);
+  return impl_->system->calcEnergy(s) + impl_->drive_force->RotorKineticEnergy(s);
 }
 
 }  // namespace clampsim::robot

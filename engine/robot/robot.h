@@ -1,8 +1,8 @@
 #pragma once
 // The simulated robot (the plant): links from a RobotDescription in a Simbody system, with
-// flexible joints (thesis 2.10-2.11: one rotor body per joint, coupled by a torsional spring)
-// or rigid ones (2.9), the internal torque loop (2.12), joint-limit stops and optional joint
-// friction. It reads its signals from a Simbody State and holds the commanded joint torque
+// flexible joints (thesis 2.10-2.11: one rotor inertia B per joint, coupled to its link by a
+// torsional spring K; rotor angle and rate are continuous Simbody z states) or rigid ones (2.9),
+// the internal torque loop (2.12), compliant joint-limit stops and optional joint friction. It reads its signals from a Simbody State and holds the commanded joint torque
 // tau_d in a discrete state variable, so a step's command is part of the State.
 #include <memory>
 

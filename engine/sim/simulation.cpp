@@ -432,7 +432,7 @@ void Simulation::Step(int64_t n) {
     }
     im.integrator->setAccuracy(options_.accuracy);
     im.integrator->setAllowInterpolation(false);  // land exactly on each control instant
-    im.integrator->setMaximumStepSize(options_.dt);
+    im.integrator->setMaximumStepSize(options_.max_step > 0 ? options_.max_step : options_.dt);
     im.default_state.setTime(time());
     im.integrator->initialize(im.default_state);
     im.wall_start = Clock::now();
@@ -513,6 +513,7 @@ void Simulation::WriteSummary() const {
   j["rtf"] = wall_time_ > 0 ? time() / wall_time_ : 0.0;
   j["integrator"] = {{"method", options_.integrator},
                      {"accuracy", options_.accuracy},
+                     {"max_step", options_.max_step > 0 ? options_.max_step : options_.dt},
                      {"steps", integrator_steps()}};
   if (robot_) {
     j["robot"] = {{"name", robot_->description().name},

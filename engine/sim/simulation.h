@@ -33,6 +33,7 @@ struct SimulationOptions {
   std::string out_dir;       // empty: no files are written
   std::string integrator = "rkm";  // rkm (RungeKuttaMerson), rk3, rkf (RungeKuttaFeldberg)
   double accuracy = 1e-3;    // integrator relative accuracy
+  double max_step = 0;       // largest integrator step, s (0: the control period)
   Eigen::Vector3d gravity_W = Eigen::Vector3d(0, 0, -9.81);
   double max_speed = 100;    // rad/s; a faster joint means the run diverged
   double max_energy = 1e5;   // J; more mechanical energy means the run diverged
