@@ -1,3 +1,4 @@
 add_library(clampsim_sim STATIC simulation.cpp csv_log.cpp)
 target_link_libraries(clampsim_sim PUBLIC clampsim_control clampsim_robot
                       PRIVATE nlohmann_json::nlohmann_json)
+add_subdirectory(test)

@@ -1,0 +1,1 @@
+clampsim_add_test(sim_flexible_joint_test SOURCES flexible_joint_test.cpp LIBS clampsim_sim)
