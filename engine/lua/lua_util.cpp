@@ -21,6 +21,20 @@ int Guard(lua_State* L, const std::function<int()>& f) {
   return lua_error(L);
 }
 
+std::string RestoreChunkName(const std::string& message, const std::string& path) {
+  // Lua shortens chunk names longer than LUA_IDSIZE - 1 to "..." and their tail; put the full
+  // script path back so a message always names the file.
+  const size_t keep = LUA_IDSIZE - 1 - 3;
+  if (path.size() <= LUA_IDSIZE - 1) return message;
+  const std::string shortened = "..." + path.substr(path.size() - keep);
+  std::string out = message;
+  for (size_t at = out.find(shortened); at != std::string::npos;
+       at = out.find(shortened, at + path.size())) {
+    out.replace(at, shortened.size(), path);
+  }
+  return out;
+}
+
 int Traceback(lua_State* L) {
   const char* message = lua_tostring(L, 1);
   if (message == nullptr) {
@@ -33,6 +47,10 @@ int Traceback(lua_State* L) {
     return 1;
   }
   luaL_traceback(L, L, message, 1);
+  if (const std::string* path = ScriptPath(L)) {
+    const std::string full = RestoreChunkName(lua_tostring(L, -1), *path);
+    lua_pushstring(L, full.c_str());
+  }
   return 1;
 }
 

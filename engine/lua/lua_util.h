@@ -27,6 +27,10 @@ int Guard(lua_State* L, const std::function<int()>& f);
 // ScriptError with message and traceback on failure. Leaves nresults on the stack.
 void ProtectedCall(lua_State* L, int nargs, int nresults);
 int Traceback(lua_State* L);  // message handler for lua_pcall
+// The script path of the running script, if any (kept by the script runner).
+const std::string* ScriptPath(lua_State* L);
+// Undoes Lua's shortening of a long chunk name (the script path) in a message.
+std::string RestoreChunkName(const std::string& message, const std::string& path);
 
 std::string FormatNumber(double v);  // "nan" for any NaN, shortest form otherwise
 

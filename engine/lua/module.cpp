@@ -56,6 +56,13 @@ ScriptContext& GetContext(lua_State* L) {
   return *context;
 }
 
+const std::string* ScriptPath(lua_State* L) {
+  lua_rawgetp(L, LUA_REGISTRYINDEX, &kContextKey);
+  auto* context = static_cast<ScriptContext*>(lua_touserdata(L, -1));
+  lua_pop(L, 1);
+  return context ? &context->script_path : nullptr;
+}
+
 void SetContext(lua_State* L, ScriptContext* context) {
   lua_pushlightuserdata(L, context);
   lua_rawsetp(L, LUA_REGISTRYINDEX, &kContextKey);

@@ -25,7 +25,7 @@ ScriptOutcome RunScript(const ScriptOptions& options) {
     luaL_requiref(L, "clampsim", OpenModule, 1);  // also the global `clampsim`
     lua_pop(L, 1);
     if (luaL_loadfile(L, options.path.c_str()) != LUA_OK) {
-      failure = lua_tostring(L, -1);
+      failure = RestoreChunkName(lua_tostring(L, -1), options.path);
     } else {
       try {
         ProtectedCall(L, 0, 0);

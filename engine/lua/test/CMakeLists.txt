@@ -1,0 +1,2 @@
+clampsim_add_test(lua_script_test SOURCES script_test.cpp
+                  LIBS clampsim_lua nlohmann_json::nlohmann_json)
