@@ -1,3 +1,39 @@
-# Experiment-level tests: Lua regression scripts and CLI checks, run through the clampsim CLI.
+# Experiment-level tests through the clampsim CLI: Lua regression scripts (tests/lua/*.lua,
+# each asserting with Lua's assert and failing the run), and checks of the CLI itself.
 # Unit tests live next to their modules (engine/<module>/test/).
-set(CLAMPSIM_EXE $<TARGET_FILE:clampsim>)
+set(EXE $<TARGET_FILE:clampsim>)
+set(TEST_OUT ${PROJECT_BINARY_DIR}/test-out)
+
+file(GLOB regression_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lua/*.lua)
+foreach(script ${regression_scripts})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME lua.${name} COMMAND ${EXE} run ${script} --out ${TEST_OUT}/lua/${name}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(lua.${name} PROPERTIES LABELS regression)
+endforeach()
+
+set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+add_test(NAME cli.version COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};--version"
+         "-DREGEX=clampsim ${PROJECT_VERSION}" -P ${expect})
+add_test(NAME cli.help COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};--help"
+         "-DREGEX=run.*bench.*make-meshes" -P ${expect})
+add_test(NAME cli.syntax_error_exits_nonzero
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};run;tests/cli/bad_syntax.lua;--out;${TEST_OUT}/bad"
+         -DEXPECT_FAIL=ON "-DREGEX=clampsim: error: tests/cli/bad_syntax.lua:3: unexpected symbol"
+         -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${expect})
+add_test(NAME cli.missing_script_exits_nonzero
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};run;no_such_script.lua" -DEXPECT_FAIL=ON
+         "-DREGEX=script 'no_such_script.lua' not found" -P ${expect})
+add_test(NAME cli.unknown_benchmark_exits_nonzero
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};bench;nope" -DEXPECT_FAIL=ON
+         "-DREGEX=unknown benchmark 'nope' \\(known: sim\\)" -P ${expect})
+add_test(NAME cli.bench_lists_benchmarks COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};bench"
+         "-DREGEX=sim +real-time factor" -P ${expect})
+add_test(NAME cli.default_experiment
+         COMMAND ${CMAKE_COMMAND} -DEXE=${EXE} -DOUT=${TEST_OUT}/default
+         -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/default_experiment.cmake)
+add_test(NAME cli.same_seed_same_log
+         COMMAND ${CMAKE_COMMAND} -DEXE=${EXE} -DSCRIPT=scripts/panda_hold_and_move.lua
+         -DOUT=${TEST_OUT}/determinism -DWORKDIR=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/same_output.cmake)
+set_tests_properties(cli.default_experiment cli.same_seed_same_log PROPERTIES LABELS regression)

@@ -1,1 +1,2 @@
 clampsim_add_test(sim_flexible_joint_test SOURCES flexible_joint_test.cpp LIBS clampsim_sim)
+clampsim_add_test(sim_simulation_test SOURCES simulation_test.cpp LIBS clampsim_sim)
