@@ -68,6 +68,14 @@ int l_new(lua_State* L) {
     const std::string stem = fs::path(context.script_path).stem().string();
     o.out_dir = OptStringField(L, 1, "out", "out/" + (stem.empty() ? "run" : stem), ctx);
     if (!context.out_override.empty()) o.out_dir = context.out_override;
+    // A second simulation of the same script never overwrites the first one's outputs.
+    const std::string base = o.out_dir;
+    for (int k = 2;; ++k) {
+      bool taken = false;
+      for (const SimPtr& other : context.sims) taken = taken || other->options().out_dir == o.out_dir;
+      if (!taken) break;
+      o.out_dir = base + "-" + std::to_string(k);
+    }
     o.script = context.script_path;
     o.parameters = context.parameters;
     auto sim = std::make_shared<sim::Simulation>(o);

@@ -234,6 +234,7 @@ void Simulation::Log(const std::vector<std::string>& signals, double every) {
     return q_d;
   };
   std::vector<std::string> columns;
+  std::vector<Signal> logged;  // committed only when every name is valid
   for (const std::string& name : signals) {
     // "q.3" selects one component of a joint vector.
     std::string base = name;
@@ -248,8 +249,6 @@ void Simulation::Log(const std::vector<std::string>& signals, double every) {
       }
     }
     Signal s{base, n, nullptr};
-    const SimTK::State* unused = nullptr;
-    (void)unused;
     if (base == "t") {
       s = {base, 1, [](const Simulation& sim, double* o) { o[0] = sim.time(); }};
     } else if (base == "q") {
@@ -308,8 +307,9 @@ void Simulation::Log(const std::vector<std::string>& signals, double every) {
     } else {
       for (int i = 1; i <= s.width; ++i) columns.push_back(base + "." + std::to_string(i));
     }
-    impl_->logged.push_back(std::move(s));
+    logged.push_back(std::move(s));
   }
+  impl_->logged = std::move(logged);
   impl_->row.assign(columns.size(), 0.0);
   impl_->log_every_steps = std::max<int64_t>(1, std::llround(every / options_.dt));
   if (!options_.out_dir.empty()) {

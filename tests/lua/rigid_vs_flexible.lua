@@ -2,7 +2,7 @@
 -- K_T = 5) tracks the same motion as the rigid one to within 5 mrad; the motor side leads
 -- the link side by tau_J / K.
 local function run(joints)
-  local sim = clampsim.new{ duration = 3, out = "out/test_rigid_vs_flexible_" .. joints }
+  local sim = clampsim.new{ duration = 3 }
   local panda = sim:robot("robots/panda/panda.urdf", { joints = joints })
   local home = { 0, -math.pi / 4, 0, -3 * math.pi / 4, 0, math.pi / 2, math.pi / 4 }
   panda:set_q(home)

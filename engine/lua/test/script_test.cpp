@@ -278,5 +278,23 @@ TEST_F(ScriptTest, SetOverridesParameters) {
   EXPECT_EQ(summary["status"], "completed");
 }
 
+// Tests that two simulations of one script get separate output folders.
+TEST_F(ScriptTest, SecondSimulationGetsItsOwnFolder) {
+  const std::string script = Write("two.lua",
+                                   "for i = 1, 2 do\n"
+                                   "  local sim = clampsim.new{ duration = 0.01 }\n"
+                                   "  sim:robot('" + kPanda + "')\n"
+                                   "  sim:run()\n"
+                                   "end\n");
+  ScriptOptions options;
+  options.path = script;
+  options.out_dir = (dir_ / "out").string();
+  const ScriptOutcome outcome = RunScript(options);
+  ASSERT_EQ(outcome.out_dirs.size(), 2u);
+  EXPECT_EQ(outcome.out_dirs[0], (dir_ / "out").string());
+  EXPECT_EQ(outcome.out_dirs[1], (dir_ / "out").string() + "-2");
+  EXPECT_TRUE(fs::exists(dir_ / "out-2" / "summary.json"));
+}
+
 }  // namespace
 }  // namespace clampsim::lua

@@ -1,0 +1,154 @@
+// URDF to Simbody for trees other than the Panda: prismatic and continuous joints, branches,
+// fixed joints merged into their parent, and the errors for what is not supported.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "robot/rigid_model.h"
+#include "robot/robot_description.h"
+
+namespace clampsim::robot {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string WriteUrdf(const std::string& name, const std::string& text) {
+  const fs::path path = fs::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+const char kInertia[] = R"(<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/>)";
+
+// A vertical prismatic lift carrying a revolute arm and, on a second branch of the lift, a
+// continuous wheel; the arm has a fixed tool with mass of its own.
+std::string LiftUrdf() {
+  std::string s = R"(<robot name="lift">
+  <link name="base"/>
+  <link name="carriage"><inertial><origin xyz="0 0 0"/><mass value="2"/>)";
+  s += kInertia;
+  s += R"(</inertial></link>
+  <link name="arm"><inertial><origin xyz="0.25 0 0"/><mass value="1"/>)";
+  s += kInertia;
+  s += R"(</inertial></link>
+  <link name="tool"><inertial><origin xyz="0 0 0"/><mass value="0.5"/>)";
+  s += kInertia;
+  s += R"(</inertial></link>
+  <link name="wheel"><inertial><origin xyz="0 0 0"/><mass value="0.3"/>)";
+  s += kInertia;
+  s += R"(</inertial></link>
+  <joint name="lift" type="prismatic"><parent link="base"/><child link="carriage"/>
+    <axis xyz="0 0 1"/><limit lower="0" upper="1" effort="100" velocity="1"/></joint>
+  <joint name="shoulder" type="revolute"><parent link="carriage"/><child link="arm"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="10" velocity="1"/></joint>
+  <joint name="tool_mount" type="fixed"><parent link="arm"/><child link="tool"/>
+    <origin xyz="0.5 0 0"/></joint>
+  <joint name="wheel_axle" type="continuous"><parent link="carriage"/><child link="wheel"/>
+    <origin xyz="0 0.2 0"/><axis xyz="1 0 0"/></joint>
+</robot>)";
+  return s;
+}
+
+DriveParams NoDrive(int n) {
+  DriveParams drive;
+  drive.joints.assign(n, JointDriveParams{});
+  return drive;
+}
+
+// Tests that movable joints come out in depth-first order and fixed links stay addressable.
+TEST(RobotDescriptionTest, TreeOrderAndFixedFrames) {
+  const RobotDescription lift = LoadUrdf(WriteUrdf("lift.urdf", LiftUrdf()));
+  ASSERT_EQ(lift.num_dofs(), 3);
+  EXPECT_EQ(lift.movable_joint(0).name, "lift");
+  EXPECT_EQ(lift.movable_joint(1).name, "shoulder");
+  EXPECT_EQ(lift.movable_joint(2).name, "wheel_axle");
+  EXPECT_EQ(lift.movable_joint(0).type, JointType::kPrismatic);
+  EXPECT_EQ(lift.movable_joint(2).type, JointType::kContinuous);
+  const RigidModel model(lift, NoDrive(3));
+  // Lift up 0.3 m, shoulder at 90 deg about y: the arm's x axis points down (-z).
+  Eigen::VectorXd q(3);
+  q << 0.3, M_PI / 2, 0.7;
+  const Eigen::Vector3d p_tool = model.CalcLinkPose(lift.FindLink("tool"), q).translation();
+  EXPECT_TRUE(p_tool.isApprox(Eigen::Vector3d(0, 0, 0.3 + 0.1 - 0.5), 1e-12)) << p_tool;
+}
+
+// Tests gravity on the tree against hand statics: the lift carries every mass, the shoulder
+// the arm's and the tool's moments, the horizontal wheel axle nothing.
+TEST(RobotDescriptionTest, GravityMatchesStatics) {
+  const RobotDescription lift = LoadUrdf(WriteUrdf("lift.urdf", LiftUrdf()));
+  const RigidModel model(lift, NoDrive(3));
+  const double g = 9.81;
+  Eigen::VectorXd q(3);
+  q << 0.2, 0.0, 0.4;  // arm horizontal along +x
+  const Eigen::VectorXd tau = model.CalcGravityTorques(q);
+  EXPECT_NEAR(tau(0), (2 + 1 + 0.5 + 0.3) * g, 1e-12);
+  // Gravity at r = (x, 0, 0) exerts r x F = (0, m g x, 0) about the +y axis; g(q) is the
+  // torque that holds it, -(m g x) summed over the arm's COM (0.25 m) and the tool (0.5 m).
+  EXPECT_NEAR(tau(1), -(1 * g * 0.25 + 0.5 * g * 0.5), 1e-12);
+  EXPECT_NEAR(tau(2), 0, 1e-12);
+  // The wheel's mass sits on the carriage: the lift's mass matrix entry is the total mass.
+  EXPECT_NEAR(model.CalcMassMatrix(q)(0, 0), 3.8, 1e-12);
+}
+
+// Tests that an unsupported joint type and an invalid inertia are named in the error.
+TEST(RobotDescriptionTest, UnsupportedInputIsNamed) {
+  const std::string floating = WriteUrdf("floating.urdf", R"(<robot name="f">
+  <link name="a"/><link name="b"/>
+  <joint name="free" type="floating"><parent link="a"/><child link="b"/></joint>
+</robot>)");
+  try {
+    LoadUrdf(floating);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "URDF '" + floating + "': joint 'free' has a type this simulator does not support "
+              "(revolute, continuous, prismatic and fixed are)");
+  }
+  const std::string bad_inertia = WriteUrdf("inertia.urdf", R"(<robot name="i">
+  <link name="a"/>
+  <link name="b"><inertial><mass value="1"/>
+    <inertia ixx="-0.1" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint>
+</robot>)");
+  try {
+    LoadUrdf(bad_inertia);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("link 'b' has an inertia tensor that is not physically "
+                                         "valid"),
+              std::string::npos)
+        << e.what();
+  }
+  const std::string massless = WriteUrdf("massless.urdf", R"(<robot name="m">
+  <link name="a"/><link name="b"/>
+  <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint>
+</robot>)");
+  try {
+    RigidModel model(LoadUrdf(massless), NoDrive(1));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "URDF '" + massless + "': link 'b' (moved by joint 'j') has "
+                                     "no mass; give it an <inertial> with positive mass");
+  }
+}
+
+// Tests that the Panda's flange sits where Franka's frame check puts it.
+TEST(RobotDescriptionTest, PandaFlangeFrameCheck) {
+  const RobotDescription panda =
+      LoadUrdf(std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/panda.urdf");
+  EXPECT_EQ(panda.num_dofs(), 7);
+  EXPECT_EQ(panda.links.size(), 9u);
+  const RigidModel model(panda, NoDrive(7));
+  const Eigen::Vector3d p = model.CalcLinkPose(panda.FindLink("panda_link8"),
+                                               Eigen::VectorXd::Zero(7)).translation();
+  EXPECT_TRUE(p.isApprox(Eigen::Vector3d(0.088, 0, 0.926), 1e-12)) << p;
+  for (const LinkDescription& link : panda.links) {
+    if (link.name != "panda_link8") EXPECT_EQ(link.mesh_paths.size(), 1u) << link.name;
+  }
+}
+
+}  // namespace
+}  // namespace clampsim::robot
