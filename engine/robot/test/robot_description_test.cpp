@@ -146,7 +146,8 @@ TEST(RobotDescriptionTest, PandaFlangeFrameCheck) {
                                                Eigen::VectorXd::Zero(7)).translation();
   EXPECT_TRUE(p.isApprox(Eigen::Vector3d(0.088, 0, 0.926), 1e-12)) << p;
   for (const LinkDescription& link : panda.links) {
-    if (link.name != "panda_link8") EXPECT_EQ(link.mesh_paths.size(), 1u) << link.name;
+    if (link.name == "panda_link8") continue;  // the flange has no geometry
+    EXPECT_EQ(link.mesh_paths.size(), 1u) << link.name;
   }
 }
 
