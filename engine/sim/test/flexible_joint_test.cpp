@@ -12,40 +12,15 @@
 #include "control/joint_controllers.h"
 #include "robot/robot_description.h"
 #include "sim/simulation.h"
+#include "sim/test/panda_test_support.h"
 
 namespace clampsim::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-const std::string kPanda = std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/panda.urdf";
-
-Eigen::VectorXd Home() {
-  Eigen::VectorXd q(7);
-  q << 0, -M_PI / 4, 0, -3 * M_PI / 4, 0, M_PI / 2, M_PI / 4;
-  return q;
-}
-
-robot::DriveParams PandaDrive(double K_T, double D) {
-  const robot::RobotDescription panda = robot::LoadUrdf(kPanda);
-  robot::DriveParams drive;
-  const double K[7] = {1e4, 1e4, 1e4, 1e4, 5e3, 5e3, 5e3};
-  const double B[7] = {0.6057, 0.6057, 0.4625, 0.4625, 0.2055, 0.2055, 0.2055};
-  for (int i = 0; i < 7; ++i) {
-    robot::JointDriveParams p;
-    p.K = K[i];
-    p.B = B[i];
-    p.D = D;
-    p.K_T = K_T;
-    // Damping ratio 0.7 of the torque loop with the link held (see robots/panda/flexible.lua).
-    p.K_S = 2 * 0.7 * std::sqrt((1 + K_T) * B[i] / K[i]);
-    p.friction_A = panda.movable_joint(i).friction;
-    p.friction_phi = 0.03;
-    p.friction_alpha = 10;
-    drive.joints.push_back(p);
-  }
-  return drive;
-}
+using test::PandaDrive;
+const std::string& kPanda = test::kPandaUrdf;
+Eigen::VectorXd Home() { return test::PandaHome(); }
 
 std::string WriteOneJointUrdf(double I_zz) {
   const fs::path path = fs::temp_directory_path() / "clampsim_one_joint.urdf";

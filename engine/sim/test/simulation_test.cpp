@@ -10,39 +10,19 @@
 #include "control/joint_controllers.h"
 #include "robot/robot_description.h"
 #include "sim/simulation.h"
+#include "sim/test/panda_test_support.h"
 
 namespace clampsim::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-const std::string kPanda = std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/panda.urdf";
-
-Eigen::VectorXd Home() {
-  Eigen::VectorXd q(7);
-  q << 0, -M_PI / 4, 0, -3 * M_PI / 4, 0, M_PI / 2, M_PI / 4;
-  return q;
-}
-
-robot::DriveParams Drive() {
-  robot::DriveParams drive;
-  const double K[7] = {1e4, 1e4, 1e4, 1e4, 5e3, 5e3, 5e3};
-  const double B[7] = {0.6057, 0.6057, 0.4625, 0.4625, 0.2055, 0.2055, 0.2055};
-  for (int i = 0; i < 7; ++i) {
-    robot::JointDriveParams p;
-    p.K = K[i];
-    p.B = B[i];
-    p.D = 5;
-    p.K_T = 5;
-    p.K_S = 2 * 0.7 * std::sqrt(6 * B[i] / K[i]);
-    drive.joints.push_back(p);
-  }
-  return drive;
-}
+using test::PandaDrive;
+const std::string& kPanda = test::kPandaUrdf;
+Eigen::VectorXd Home() { return test::PandaHome(); }
 
 std::unique_ptr<Simulation> MakePanda(SimulationOptions options = {}) {
   auto sim = std::make_unique<Simulation>(options);
-  sim->AddRobot(robot::LoadUrdf(kPanda), Drive(), robot::RobotOptions{});
+  sim->AddRobot(robot::LoadUrdf(kPanda), PandaDrive(5, 5), robot::RobotOptions{});
   sim->SetConfiguration(Home(), Eigen::VectorXd::Zero(7), true);
   return sim;
 }

@@ -1,0 +1,45 @@
+#pragma once
+// Shared by the sim tests: the Panda's URDF, home pose and drive parameters built in code, so
+// that tests choose torque-loop gains and damping independently of robots/panda/flexible.lua.
+#include <cmath>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "robot/drive_params.h"
+#include "robot/robot_description.h"
+
+namespace clampsim::sim::test {
+
+inline const std::string kPandaUrdf =
+    std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/panda.urdf";
+
+inline Eigen::VectorXd PandaHome() {
+  Eigen::VectorXd q(7);
+  q << 0, -M_PI / 4, 0, -3 * M_PI / 4, 0, M_PI / 2, M_PI / 4;
+  return q;
+}
+
+// K and B as in flexible.lua; K_S for a torque-loop damping ratio of 0.7 with the link held;
+// friction levels from the URDF with a common sigmoid shape.
+inline robot::DriveParams PandaDrive(double K_T, double D) {
+  const robot::RobotDescription panda = robot::LoadUrdf(kPandaUrdf);
+  robot::DriveParams drive;
+  const double K[7] = {1e4, 1e4, 1e4, 1e4, 5e3, 5e3, 5e3};
+  const double B[7] = {0.6057, 0.6057, 0.4625, 0.4625, 0.2055, 0.2055, 0.2055};
+  for (int i = 0; i < 7; ++i) {
+    robot::JointDriveParams p;
+    p.K = K[i];
+    p.B = B[i];
+    p.D = D;
+    p.K_T = K_T;
+    p.K_S = 2 * 0.7 * std::sqrt((1 + K_T) * B[i] / K[i]);
+    p.friction_A = panda.movable_joint(i).friction;
+    p.friction_phi = 0.03;
+    p.friction_alpha = 10;
+    drive.joints.push_back(p);
+  }
+  return drive;
+}
+
+}  // namespace clampsim::sim::test
