@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <Eigen/LU>
+
 #include <gtest/gtest.h>
 
 #include "common/error.h"
@@ -149,6 +151,32 @@ TEST(RobotDescriptionTest, PandaFlangeFrameCheck) {
     if (link.name == "panda_link8") continue;  // the flange has no geometry
     EXPECT_EQ(link.mesh_paths.size(), 1u) << link.name;
   }
+}
+
+// Tests M-bar = M + (I + K_T)^-1 B (2.14) and Lambda = (J Mbar^-1 J^T)^-1 (2.68) on the Panda.
+TEST(RobotDescriptionTest, MbarAndLambdaFollowTheirDefinitions) {
+  const RobotDescription panda =
+      LoadUrdf(std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/panda.urdf");
+  DriveParams drive = NoDrive(7);
+  for (int i = 0; i < 7; ++i) {
+    drive.joints[i].B = 0.2 + 0.1 * i;
+    drive.joints[i].K_T = 1.0 + i;
+  }
+  const RigidModel model(panda, drive);
+  Eigen::VectorXd q(7);
+  q << 0.3, -0.5, 0.4, -2.0, 0.2, 1.8, -0.6;
+  const Eigen::MatrixXd M = model.CalcMassMatrix(q), Mbar = model.CalcMbar(q);
+  for (int i = 0; i < 7; ++i) {
+    for (int j = 0; j < 7; ++j) {
+      const double armature = i == j ? (0.2 + 0.1 * i) / (2.0 + i) : 0.0;
+      EXPECT_NEAR(Mbar(i, j), M(i, j) + armature, 1e-14);
+    }
+  }
+  const int flange = panda.FindLink("panda_link8");
+  const Eigen::MatrixXd J = model.CalcJacobian(flange, Eigen::Vector3d::Zero(), q);
+  const Eigen::MatrixXd Lambda = model.CalcLambda(flange, Eigen::Vector3d::Zero(), q);
+  const Eigen::MatrixXd product = Lambda * (J * Mbar.inverse() * J.transpose());
+  EXPECT_TRUE(product.isApprox(Eigen::MatrixXd::Identity(6, 6), 1e-9)) << product;
 }
 
 }  // namespace
