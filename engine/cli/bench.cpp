@@ -226,15 +226,32 @@ int BenchSim() {
 
 }  // namespace
 
+struct Benchmark {
+  const char* name;
+  const char* description;
+  int (*run)();
+};
+
+// Every benchmark of the CLI; each prints a table and its headline `key: value` lines.
+const Benchmark kBenchmarks[] = {
+    {"sim",
+     "real-time factor of the default experiment: flexible, rigid, and the\n"
+     "        flexible model in a bare Simbody loop (engine overhead as a ratio)",
+     BenchSim},
+};
+
 int RunBenchmark(const std::string& name) {
   if (name.empty()) {
     std::printf("benchmarks (clampsim bench NAME):\n");
-    std::printf("  sim   real-time factor of the default experiment: flexible, rigid, and the\n"
-                "        flexible model in a bare Simbody loop (engine overhead as a ratio)\n");
+    for (const Benchmark& b : kBenchmarks) std::printf("  %-5s %s\n", b.name, b.description);
     return 0;
   }
-  if (name == "sim") return BenchSim();
-  throw Error("bench: unknown benchmark '" + name + "' (known: sim)");
+  std::string known;
+  for (const Benchmark& b : kBenchmarks) {
+    if (name == b.name) return b.run();
+    known += (known.empty() ? "" : ", ") + std::string(b.name);
+  }
+  throw Error("bench: unknown benchmark '" + name + "' (known: " + known + ")");
 }
 
 }  // namespace clampsim::cli

@@ -82,6 +82,8 @@ int OpenModule(lua_State* L) {
   lua_newtable(L);
   RegisterSim(L);
   RegisterRobot(L);
+  RegisterClamp(L);
+  RegisterControl(L);
   lua_pushcfunction(L, l_param);
   lua_setfield(L, -2, "param");
   lua_pushcfunction(L, l_version);
