@@ -251,6 +251,32 @@ int l_get_robot(lua_State* L) {
   });
 }
 
+// sim:write_csv(name, {columns...}, {{row}, ...})
+int l_write_csv(lua_State* L) {
+  return Guard(L, [L] {
+    SimPtr& sim = CheckSim(L, 1);
+    const std::string name = luaL_checkstring(L, 2);
+    luaL_checktype(L, 3, LUA_TTABLE);
+    luaL_checktype(L, 4, LUA_TTABLE);
+    std::vector<std::string> columns;
+    for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, 3)); ++i) {
+      lua_rawgeti(L, 3, i);
+      if (lua_type(L, -1) != LUA_TSTRING) throw Error("sim:write_csv: column names must be strings");
+      columns.push_back(lua_tostring(L, -1));
+      lua_pop(L, 1);
+    }
+    std::vector<std::vector<double>> rows;
+    for (lua_Integer r = 1; r <= static_cast<lua_Integer>(lua_rawlen(L, 4)); ++r) {
+      lua_rawgeti(L, 4, r);
+      const Eigen::VectorXd row = ToVector(L, -1, -1, "sim:write_csv row " + std::to_string(r));
+      lua_pop(L, 1);
+      rows.emplace_back(row.data(), row.data() + row.size());
+    }
+    lua_pushstring(L, sim->WriteTable(name, columns, rows).c_str());
+    return 1;
+  });
+}
+
 int l_gc(lua_State* L) { return GcUserdata<SimPtr>(L, kSimType); }
 
 }  // namespace
@@ -264,6 +290,7 @@ void RegisterSim(lua_State* L) {
       {"robot", l_robot},   {"get_robot", l_get_robot}, {"every", l_every}, {"at", l_at},
       {"log", l_log},       {"run", l_run},             {"step", l_step},   {"stop", l_stop},
       {"time", l_time},     {"record", l_record},       {"out_dir", l_out_dir},
+      {"write_csv", l_write_csv},
       {nullptr, nullptr}};
   luaL_newmetatable(L, kSimType);
   luaL_newlib(L, methods);

@@ -466,6 +466,12 @@ void Simulation::Step(int64_t n) {
 }
 
 void Simulation::Run() {
+  if (!robot_) {
+    // A results-only simulation (geometry or point-mass studies that record figures and
+    // tables but have no robot): nothing to integrate.
+    Finish(RunStatus::kCompleted, "no robot: results only");
+    return;
+  }
   const int64_t total = std::llround(options_.duration / options_.dt);
   try {
     Step(std::max<int64_t>(0, total - step_));
@@ -495,6 +501,26 @@ void Simulation::Finish(RunStatus status, const std::string& reason) {
 void Simulation::Record(const std::string& key, double value) {
   results_[key] = value;
   if (finished_) WriteSummary();  // figures computed after the run still reach the summary
+}
+
+std::string Simulation::WriteTable(const std::string& name, const std::vector<std::string>& columns,
+                                   const std::vector<std::vector<double>>& rows) const {
+  if (name.empty() || name.find('/') != std::string::npos || name.find("..") != std::string::npos)
+    throw Error("sim:write_csv: '" + name + "' must be a plain file name inside the output folder");
+  if (options_.out_dir.empty()) throw Error("sim:write_csv: the simulation has no output folder");
+  for (size_t r = 0; r < rows.size(); ++r) {
+    if (rows[r].size() != columns.size())
+      throw Error("sim:write_csv '" + name + "': row " + std::to_string(r + 1) + " has " +
+                  std::to_string(rows[r].size()) + " values for " +
+                  std::to_string(columns.size()) + " columns");
+  }
+  std::filesystem::create_directories(options_.out_dir);
+  const std::string path = (std::filesystem::path(options_.out_dir) / name).string();
+  CsvLog table;
+  table.Open(path, columns);
+  for (const auto& row : rows) table.Row(row);
+  table.Close();
+  return path;
 }
 
 void Simulation::WriteSummary() const {

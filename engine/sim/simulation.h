@@ -95,8 +95,14 @@ class Simulation {
   // A named figure for summary.json ("results"), set by scripts.
   void Record(const std::string& key, double value);
 
+  // Writes a table (e.g. a thesis table or a time series computed by a script) as CSV into
+  // the output folder; returns its path.
+  std::string WriteTable(const std::string& name, const std::vector<std::string>& columns,
+                         const std::vector<std::vector<double>>& rows) const;
+
   // Runs to the duration (or until stopped); Step runs n control steps. Both write the log;
-  // Run also writes summary.json. Errors are recorded in the summary and re-thrown.
+  // Run also writes summary.json. Errors are recorded in the summary and re-thrown. Without a
+  // robot, Run only writes the summary (a results-only simulation).
   void Run();
   void Step(int64_t n);
   void Stop(const std::string& reason);

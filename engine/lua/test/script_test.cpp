@@ -278,6 +278,21 @@ TEST_F(ScriptTest, SetOverridesParameters) {
   EXPECT_EQ(summary["status"], "completed");
 }
 
+// Tests that a results-only simulation (no robot) writes tables and a summary.
+TEST_F(ScriptTest, ResultsOnlySimulationWritesTablesAndSummary) {
+  const std::string script = Write("results.lua",
+                                   "local sim = clampsim.new{}\n"
+                                   "sim:write_csv('t.csv', { 'a', 'b' }, { { 1, 2 }, { 3, 4.5 } })\n"
+                                   "sim:run()\n"
+                                   "sim:record('x', 3)\n"
+                                   "sim:write_csv('bad.csv', { 'a' }, { { 1, 2 } })\n");
+  EXPECT_EQ(RunForError(script), script + ":5: sim:write_csv 'bad.csv': row 1 has 2 values for 1 columns");
+  EXPECT_EQ(Slurp(dir_ / "out" / "t.csv"), "a,b\n1,2\n3,4.5\n");
+  const nlohmann::json summary = Summary();
+  EXPECT_EQ(summary["status"], "completed");
+  EXPECT_EQ(summary["results"]["x"].get<double>(), 3);
+}
+
 // Tests that two simulations of one script get separate output folders.
 TEST_F(ScriptTest, SecondSimulationGetsItsOwnFolder) {
   const std::string script = Write("two.lua",
