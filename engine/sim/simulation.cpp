@@ -71,7 +71,6 @@ struct Simulation::Impl {
   SimTK::State default_state;
   std::unique_ptr<SimTK::Integrator> integrator;
   bool topology_realized = false;
-  bool state_modified = false;
   std::vector<Timer> timers;
   std::vector<Signal> logged;
   std::vector<double> row;
@@ -87,7 +86,6 @@ struct Simulation::Impl {
   }
   SimTK::State& upd_state() {
     if (!integrator) return default_state;
-    state_modified = true;
     return integrator->updAdvancedState();
   }
 };
@@ -377,7 +375,6 @@ void Simulation::StepOnce() {
   //    for the integrator, so it is told to restart from the modified state.
   robot_->SetCommandedTorque(&im.integrator->updAdvancedState(), tau);
   im.integrator->reinitialize(SimTK::Stage::Dynamics, false);
-  im.state_modified = false;
   const double t_next = static_cast<double>(step_ + 1) * options_.dt;
   while (im.integrator->getTime() < t_next) im.integrator->stepTo(t_next);
   ++step_;
