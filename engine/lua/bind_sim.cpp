@@ -24,6 +24,82 @@ sim::Simulation::Callback MakeCallback(lua_State* L, int fn_index, int sim_index
   };
 }
 
+// {xyz = {x, y, z}, rpy = {roll, pitch, yaw}} (fixed-axis X-Y-Z, as URDF) on top of the stack.
+Eigen::Isometry3d ReadPose(lua_State* L, int index, const std::string& ctx) {
+  CheckKeys(L, index, {"xyz", "rpy"}, ctx);
+  const Eigen::Vector3d xyz = OptVectorField(L, index, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
+  const Eigen::Vector3d rpy = OptVectorField(L, index, "rpy", 3, Eigen::Vector3d::Zero(), ctx);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = xyz;
+  X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  return X;
+}
+
+contact::Material ReadMaterial(lua_State* L, int index, const std::string& ctx,
+                               std::vector<std::string> keys = {}) {
+  contact::Material m;
+  keys.insert(keys.end(), {"stiffness", "exponent", "dissipation", "friction"});
+  CheckKeys(L, index, keys, ctx);
+  m.stiffness = OptNumberField(L, index, "stiffness", m.stiffness, ctx);
+  m.exponent = OptNumberField(L, index, "exponent", m.exponent, ctx);
+  m.dissipation = OptNumberField(L, index, "dissipation", m.dissipation, ctx);
+  m.friction = OptNumberField(L, index, "friction", m.friction, ctx);
+  m.Validate(ctx);
+  return m;
+}
+
+// One environment part table (see README: sim:environment).
+contact::EnvironmentPart ReadPart(lua_State* L, int index, const std::string& ctx) {
+  index = lua_absindex(L, index);
+  if (!lua_istable(L, index)) throw Error(ctx + ": each part must be a table");
+  CheckKeys(L, index,
+            {"name", "box", "sphere", "cylinder", "capsule", "plane", "mesh", "pose", "material"},
+            ctx);
+  contact::EnvironmentPart part;
+  part.name = OptStringField(L, index, "name", "", ctx);
+  if (part.name.empty()) throw Error(ctx + ": a part needs a name");
+  const std::string where = ctx + " part '" + part.name + "'";
+  int shapes = 0;
+  if (HasField(L, index, "box")) {
+    const Eigen::Vector3d v = OptVectorField(L, index, "box", 3, Eigen::Vector3d::Zero(), where);
+    part.shape = contact::Shape::Box(v.x(), v.y(), v.z());
+    ++shapes;
+  }
+  if (HasField(L, index, "sphere")) {
+    part.shape = contact::Shape::Sphere(OptNumberField(L, index, "sphere", 0, where));
+    ++shapes;
+  }
+  if (HasField(L, index, "cylinder")) {
+    const Eigen::VectorXd v = OptVectorField(L, index, "cylinder", 2, Eigen::Vector2d::Zero(), where);
+    part.shape = contact::Shape::Cylinder(v(0), v(1));
+    ++shapes;
+  }
+  if (HasField(L, index, "capsule")) {
+    const Eigen::VectorXd v = OptVectorField(L, index, "capsule", 2, Eigen::Vector2d::Zero(), where);
+    part.shape = contact::Shape::Capsule(v(0), v(1));
+    ++shapes;
+  }
+  if (OptBoolField(L, index, "plane", false, where)) {
+    part.shape = contact::Shape::Plane();
+    ++shapes;
+  }
+  if (HasField(L, index, "mesh")) {
+    part.shape = contact::Shape::Mesh(ResolvePath(L, OptStringField(L, index, "mesh", "", where)));
+    ++shapes;
+  }
+  if (shapes != 1)
+    throw Error(where + ": give exactly one of box, sphere, cylinder, capsule, plane, mesh");
+  if (lua_getfield(L, index, "pose") == LUA_TTABLE) part.X_WP = ReadPose(L, -1, where + " pose");
+  lua_pop(L, 1);
+  if (lua_getfield(L, index, "material") == LUA_TTABLE)
+    part.material = ReadMaterial(L, -1, where + " material");
+  lua_pop(L, 1);
+  return part;
+}
+
 double SetOr(ScriptContext& context, const std::string& key, double value) {
   auto it = context.sets.find(key);
   if (it == context.sets.end()) return value;
@@ -95,7 +171,8 @@ int l_robot(lua_State* L) {
       lua_newtable(L);
     }
     luaL_checktype(L, 3, LUA_TTABLE);
-    CheckKeys(L, 3, {"joints", "friction", "params", "joint_limits", "base", "noise"}, ctx);
+    CheckKeys(L, 3, {"joints", "friction", "params", "joint_limits", "base", "noise", "contact"},
+              ctx);
     robot::RobotOptions options;
     const std::string mode = OptStringField(L, 3, "joints", "flexible", ctx);
     if (mode == "flexible") {
@@ -107,15 +184,13 @@ int l_robot(lua_State* L) {
     }
     options.friction = OptBoolField(L, 3, "friction", false, ctx);
     options.joint_limits = OptBoolField(L, 3, "joint_limits", true, ctx);
-    if (lua_getfield(L, 3, "base") == LUA_TTABLE) {
-      CheckKeys(L, -1, {"xyz", "rpy"}, ctx + " base");
-      const Eigen::Vector3d xyz = OptVectorField(L, -1, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
-      const Eigen::Vector3d rpy = OptVectorField(L, -1, "rpy", 3, Eigen::Vector3d::Zero(), ctx);
-      options.X_WB.translation() = xyz;
-      options.X_WB.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
+    if (lua_getfield(L, 3, "base") == LUA_TTABLE) options.X_WB = ReadPose(L, -1, ctx + " base");
+    lua_pop(L, 1);
+    if (lua_getfield(L, 3, "contact") == LUA_TTABLE) {
+      contact::ContactOptions contact_options;
+      contact_options.v_slip = OptNumberField(L, -1, "v_slip", contact_options.v_slip, ctx);
+      contact_options.robot_material = ReadMaterial(L, -1, ctx + " contact", {"v_slip"});
+      sim->SetContactOptions(contact_options);
     }
     lua_pop(L, 1);
 
@@ -149,6 +224,69 @@ int l_robot(lua_State* L) {
     }
     lua_pop(L, 1);
     PushRobot(L, sim);
+    return 1;
+  });
+}
+
+// sim:environment(file_or_table): static parts from a table {parts = {...}} or a Lua file
+// returning one.
+int l_environment(lua_State* L) {
+  return Guard(L, [L] {
+    SimPtr& sim = CheckSim(L, 1);
+    std::string ctx = "sim:environment";
+    if (lua_type(L, 2) == LUA_TSTRING) {
+      const std::string path = ResolvePath(L, lua_tostring(L, 2));
+      ctx = path;
+      if (luaL_loadfile(L, path.c_str()) != LUA_OK) {
+        const std::string message = RestoreChunkName(lua_tostring(L, -1), path);
+        lua_pop(L, 1);
+        throw Error(message);
+      }
+      ProtectedCall(L, 0, 1);
+      lua_replace(L, 2);
+    }
+    if (!lua_istable(L, 2)) throw Error(ctx + ": expected a table {parts = {...}} or a file name");
+    CheckKeys(L, 2, {"name", "parts"}, ctx);
+    if (lua_getfield(L, 2, "parts") != LUA_TTABLE) throw Error(ctx + ": 'parts' must be a list");
+    const int n = static_cast<int>(lua_rawlen(L, -1));
+    for (int i = 1; i <= n; ++i) {
+      lua_rawgeti(L, -1, i);
+      sim->AddEnvironmentPart(ReadPart(L, -1, ctx));
+      lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+    return 0;
+  });
+}
+
+// sim:contacts(): the touching pairs now, {link, part, point, normal, depth, force, ...}.
+int l_contacts(lua_State* L) {
+  return Guard(L, [L] {
+    const std::vector<contact::PairReport> contacts = CheckSim(L, 1)->Contacts();
+    lua_createtable(L, static_cast<int>(contacts.size()), 0);
+    for (size_t i = 0; i < contacts.size(); ++i) {
+      const contact::PairReport& r = contacts[i];
+      lua_createtable(L, 0, 9);
+      lua_pushstring(L, r.link.c_str());
+      lua_setfield(L, -2, "link");
+      lua_pushstring(L, r.part.c_str());
+      lua_setfield(L, -2, "part");
+      PushVector(L, r.p_WC);
+      lua_setfield(L, -2, "p_WC");
+      PushVector(L, r.n_W);
+      lua_setfield(L, -2, "n_W");
+      lua_pushnumber(L, r.depth);
+      lua_setfield(L, -2, "depth");
+      PushVector(L, r.f_C_W);
+      lua_setfield(L, -2, "f_C_W");
+      lua_pushnumber(L, r.normal_force);
+      lua_setfield(L, -2, "normal_force");
+      lua_pushnumber(L, r.area);
+      lua_setfield(L, -2, "area");
+      lua_pushnumber(L, r.pressure);
+      lua_setfield(L, -2, "pressure");
+      lua_rawseti(L, -2, static_cast<int>(i) + 1);
+    }
     return 1;
   });
 }
@@ -290,7 +428,7 @@ void RegisterSim(lua_State* L) {
       {"robot", l_robot},   {"get_robot", l_get_robot}, {"every", l_every}, {"at", l_at},
       {"log", l_log},       {"run", l_run},             {"step", l_step},   {"stop", l_stop},
       {"time", l_time},     {"record", l_record},       {"out_dir", l_out_dir},
-      {"write_csv", l_write_csv},
+      {"write_csv", l_write_csv}, {"environment", l_environment}, {"contacts", l_contacts},
       {nullptr, nullptr}};
   luaL_newmetatable(L, kSimType);
   luaL_newlib(L, methods);

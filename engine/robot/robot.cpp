@@ -303,3 +303,11 @@ double Robot::CalcMechanicalEnergy(const SimTK::State& s) const {
 }
 
 }  // namespace clampsim::robot
+
+namespace clampsim::robot::internal {
+
+const LinkFrame& GetLinkFrame(const Robot& robot, int link) {
+  return robot.impl_->tree.link_frames.at(link);
+}
+
+}  // namespace clampsim::robot::internal

@@ -21,6 +21,12 @@ class GeneralForceSubsystem;
 
 namespace clampsim::robot {
 
+class Robot;
+namespace internal {
+struct LinkFrame;
+const LinkFrame& GetLinkFrame(const Robot& robot, int link);
+}  // namespace internal
+
 enum class JointMode { kFlexible, kRigid };
 
 struct RobotOptions {
@@ -69,6 +75,7 @@ class Robot {
   double CalcMechanicalEnergy(const SimTK::State& s) const;
 
  private:
+  friend const internal::LinkFrame& internal::GetLinkFrame(const Robot& robot, int link);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

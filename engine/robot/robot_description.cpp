@@ -140,8 +140,39 @@ RobotDescription LoadUrdf(const std::string& path) {
       }
     }
     for (const auto& v : link->visual_array) AddGeometry(path, *link, v->geometry, v->origin, &out);
-    for (const auto& c : link->collision_array)
+    for (const auto& c : link->collision_array) {
       AddGeometry(path, *link, c->geometry, c->origin, &out);
+      if (!c->geometry) continue;
+      CollisionShapeDescription shape;
+      shape.X_LG = ToIsometry(c->origin);
+      switch (c->geometry->type) {
+        case urdf::Geometry::MESH: {
+          const auto& mesh = static_cast<const urdf::Mesh&>(*c->geometry);
+          shape.kind = CollisionShapeDescription::Kind::kMesh;
+          shape.mesh_path = ResolveMesh(path, link->name, mesh.filename);
+          break;
+        }
+        case urdf::Geometry::BOX: {
+          const auto& box = static_cast<const urdf::Box&>(*c->geometry);
+          shape.kind = CollisionShapeDescription::Kind::kBox;
+          shape.size << box.dim.x, box.dim.y, box.dim.z;
+          break;
+        }
+        case urdf::Geometry::SPHERE:
+          shape.kind = CollisionShapeDescription::Kind::kSphere;
+          shape.size << static_cast<const urdf::Sphere&>(*c->geometry).radius, 0, 0;
+          break;
+        case urdf::Geometry::CYLINDER: {
+          const auto& cyl = static_cast<const urdf::Cylinder&>(*c->geometry);
+          shape.kind = CollisionShapeDescription::Kind::kCylinder;
+          shape.size << cyl.radius, cyl.length, 0;
+          break;
+        }
+        default:
+          continue;
+      }
+      out.collisions.push_back(shape);
+    }
     robot.links.push_back(out);
     const int index = static_cast<int>(robot.links.size()) - 1;
 

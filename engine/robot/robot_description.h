@@ -11,6 +11,15 @@ namespace clampsim::robot {
 
 enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
 
+// One collision shape of a link, from URDF <collision>: a mesh or a primitive.
+struct CollisionShapeDescription {
+  enum class Kind { kMesh, kBox, kSphere, kCylinder };
+  Kind kind = Kind::kMesh;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box: sides; sphere: (r); cylinder: (r, length)
+  std::string mesh_path;                            // kMesh: absolute path
+  Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();  // shape pose in the link frame
+};
+
 struct LinkDescription {
   std::string name;
   double mass = 0;                      // kg
@@ -18,6 +27,7 @@ struct LinkDescription {
   Eigen::Matrix3d I_Lcm_L = Eigen::Matrix3d::Zero();    // inertia about the COM, in L, kg m^2
   std::vector<std::string> mesh_paths;  // absolute paths of the link's visual/collision meshes
   std::vector<Eigen::Isometry3d> X_LM;  // pose of each mesh in L
+  std::vector<CollisionShapeDescription> collisions;  // what the link collides with
 };
 
 struct JointDescription {

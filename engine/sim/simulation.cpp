@@ -133,8 +133,34 @@ const robot::RigidModel& Simulation::model() const {
   return *model_;
 }
 
+void Simulation::AddEnvironmentPart(const contact::EnvironmentPart& part) {
+  if (impl_->topology_realized)
+    throw Error("sim:environment: add the environment before setting state or running");
+  part.material.Validate("environment part '" + part.name + "'");
+  for (const auto& p : parts_)
+    if (p.name == part.name) throw Error("sim:environment: two parts are named '" + part.name + "'");
+  parts_.push_back(part);
+}
+
+void Simulation::SetContactOptions(const contact::ContactOptions& options) {
+  if (impl_->topology_realized)
+    throw Error("contact options must be set before setting state or running");
+  options.robot_material.Validate("robot contact material");
+  contact_options_ = options;
+}
+
+std::vector<contact::PairReport> Simulation::Contacts() const {
+  if (!contact_) return {};
+  impl_->system.realize(impl_->state(), SimTK::Stage::Velocity);
+  return contact_->CalcContacts(impl_->state());
+}
+
 void Simulation::EnsureStarted() {
   if (impl_->topology_realized) return;
+  if (robot_ && !parts_.empty()) {
+    contact_ = std::make_unique<contact::ContactModel>(*robot_, parts_, contact_options_,
+                                                       impl_->matter, &impl_->forces);
+  }
   impl_->default_state = impl_->system.realizeTopology();
   impl_->topology_realized = true;
   impl_->system.realizeModel(impl_->default_state);
@@ -209,8 +235,9 @@ void Simulation::At(double t, Callback fn) {
 }
 
 std::vector<std::string> Simulation::SignalNames() {
-  return {"t",     "q",   "qdot",  "theta", "thetadot", "tau_J",  "tau_d",
-          "tau_m", "tau_f", "q_d", "e",     "energy",   "x_flange"};
+  return {"t",     "q",   "qdot", "theta",  "thetadot", "tau_J",
+          "tau_d", "tau_m", "tau_f", "q_d", "e",        "energy",
+          "x_flange", "contact.<part>.<force|normal_force|depth|area|pressure|count>"};
 }
 
 void Simulation::Log(const std::vector<std::string>& signals, double every) {
@@ -274,6 +301,43 @@ void Simulation::Log(const std::vector<std::string>& signals, double every) {
       });
     } else if (base == "energy") {
       s = {base, 1, [](const Simulation& sim, double* o) { o[0] = sim.energy(); }};
+    } else if (base == "contact") {
+      // contact.<part>.<field>: summed over the links touching the part.
+      const size_t second = name.find('.', dot + 1);
+      const std::string part = name.substr(dot + 1, second == std::string::npos
+                                                         ? std::string::npos
+                                                         : second - dot - 1);
+      const std::string field = second == std::string::npos ? "" : name.substr(second + 1);
+      bool known_part = false;
+      for (const auto& p : parts_) known_part = known_part || p.name == part;
+      if (!known_part)
+        throw Error("sim:log: '" + name + "': no environment part named '" + part + "'");
+      if (field != "force" && field != "normal_force" && field != "depth" && field != "area" &&
+          field != "pressure" && field != "count") {
+        throw Error("sim:log: '" + name + "': unknown contact field '" + field +
+                    "' (known: force, normal_force, depth, area, pressure, count)");
+      }
+      s = {name, 1, [part, field](const Simulation& sim, double* o) {
+             Eigen::Vector3d f = Eigen::Vector3d::Zero();
+             double normal = 0, depth = 0, area = 0, count = 0;
+             for (const contact::PairReport& r : sim.Contacts()) {
+               if (r.part != part) continue;
+               f += r.f_C_W;
+               normal += r.normal_force;
+               depth = std::max(depth, r.depth);
+               area += r.area;
+               count += 1;
+             }
+             o[0] = field == "force"          ? f.norm()
+                    : field == "normal_force" ? normal
+                    : field == "depth"        ? depth
+                    : field == "area"         ? area
+                    : field == "pressure"     ? (area > 0 ? normal / area : 0.0)
+                                              : count;
+           }};
+      columns.push_back(name);
+      logged.push_back(std::move(s));
+      continue;
     } else if (base == "x_flange") {
       s = {base, 3, [](const Simulation& sim, double* o) {
              const robot::Robot& r = sim.robot();

@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include "contact/contact_model.h"
 #include "control/joint_controllers.h"
 #include "robot/rigid_model.h"
 #include "robot/robot.h"
@@ -68,6 +69,13 @@ class Simulation {
   bool has_robot() const { return robot_ != nullptr; }
   const robot::Robot& robot() const;
   const robot::RigidModel& model() const;
+
+  // Static environment parts the robot can touch, and the contact settings; before the run.
+  void AddEnvironmentPart(const contact::EnvironmentPart& part);
+  void SetContactOptions(const contact::ContactOptions& options);
+  const std::vector<contact::EnvironmentPart>& environment() const { return parts_; }
+  // Every touching (link, part) pair now.
+  std::vector<contact::PairReport> Contacts() const;
 
   // Robot state between steps (before or during a run, from callbacks).
   void SetConfiguration(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, bool preload);
@@ -125,6 +133,9 @@ class Simulation {
   std::unique_ptr<robot::Robot> robot_;
   std::unique_ptr<robot::RigidModel> model_;
   std::unique_ptr<control::JointController> controller_;
+  std::vector<contact::EnvironmentPart> parts_;
+  contact::ContactOptions contact_options_;
+  std::unique_ptr<contact::ContactModel> contact_;
   SensorNoise noise_;
   std::mt19937_64 rng_;
   int64_t step_ = 0;

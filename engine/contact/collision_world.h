@@ -1,0 +1,69 @@
+#pragma once
+// Collision detection through ODE (double precision, Debian's libode): geoms in groups (robot
+// links, environment parts, body parts), poses set from outside (the Simbody bodies), and for
+// two groups the touching geom pairs as contact patches. ODE only finds geometry here; forces
+// come from the contact law.
+//
+// One patch per touching geom pair, however many points ODE reports (a flat box face on a
+// plane gives four, a mesh dozens): the depth and point are the deepest point's, the normal is
+// the depth-weighted mean of the point normals, and the area estimate is the area of the
+// convex hull of the points in the contact plane (0 when fewer than three points span it). So
+// the force of a pair does not depend on how many points ODE happens to report.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace clampsim::contact {
+
+enum class ShapeType { kBox, kSphere, kCapsule, kCylinder, kPlane, kMesh };
+
+struct Shape {
+  ShapeType type = ShapeType::kBox;
+  // Box: full side lengths; sphere: (r); capsule and cylinder: (r, length) along the geom's z.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  std::string mesh_path;  // kMesh: any file assimp reads (STL, OBJ, DAE ...)
+  // Planes fill z < 0 of their frame: the frame's z axis is the outward normal.
+  static Shape Box(double lx, double ly, double lz);
+  static Shape Sphere(double r);
+  static Shape Capsule(double r, double length);
+  static Shape Cylinder(double r, double length);
+  static Shape Plane();
+  static Shape Mesh(const std::string& path);
+};
+
+struct ContactPatch {
+  int geom_a = -1, geom_b = -1;   // a from the first group, b from the second
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();   // deepest point, in W
+  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();   // unit normal pointing from b into a
+  double depth = 0;               // m, > 0 when touching
+  int num_points = 0;             // ODE points combined into this patch
+  double area = 0;                // m^2, convex hull of the points (0: not spanned)
+};
+
+class CollisionWorld {
+ public:
+  CollisionWorld();
+  ~CollisionWorld();
+  CollisionWorld(const CollisionWorld&) = delete;
+  CollisionWorld& operator=(const CollisionWorld&) = delete;
+
+  // Adds a geom to a group at pose X_WG; returns its id. Throws clampsim::Error naming the
+  // shape for non-positive sizes, and the file for a missing, unreadable or empty mesh.
+  int Add(const Shape& shape, int group, const Eigen::Isometry3d& X_WG);
+  void SetPose(int geom, const Eigen::Isometry3d& X_WG);  // planes cannot move
+  int num_geoms() const;
+  int group(int geom) const;
+
+  // All touching pairs between two groups (a pair may be excluded by the filter).
+  std::vector<ContactPatch> Collide(int group_a, int group_b) const;
+  // Excludes a pair of geoms from Collide (e.g. adjacent robot links).
+  void ExcludePair(int geom_a, int geom_b);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace clampsim::contact

@@ -1,0 +1,81 @@
+#pragma once
+// Compliant contact between the robot and static environment parts, as one Simbody force
+// evaluated at every integrator stage: ODE finds the patches (collision_world.h), the contact
+// law (contact_law.h) turns depth, depth rate and sliding velocity into a force on the robot
+// link at the contact point, and the opposite force goes to the (static) part.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "contact/collision_world.h"
+#include "contact/contact_law.h"
+
+namespace SimTK {
+class State;
+class SimbodyMatterSubsystem;
+class GeneralForceSubsystem;
+}  // namespace SimTK
+
+namespace clampsim::robot {
+class Robot;
+}
+
+namespace clampsim::contact {
+
+struct EnvironmentPart {
+  std::string name;
+  Shape shape;
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();  // pose of the part in the world
+  Material material;
+};
+
+// What one touching (link, part) pair does at a state.
+struct PairReport {
+  std::string link, part;
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  // contact point (deepest), W
+  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  // unit normal from the part into the link
+  double depth = 0;                                // m
+  Eigen::Vector3d f_C_W = Eigen::Vector3d::Zero(); // force on the link at C, W (normal + friction)
+  double normal_force = 0;                         // N
+  double area = 0;                                 // m^2 (0: not estimated, see collision_world.h)
+  double pressure = 0;                             // N/m^2, normal_force / area (0 without area)
+};
+
+struct ContactOptions {
+  // The robot's link covers. Assumption: hard plastic, 1e6 N/m, so that the softer partner
+  // (a body part, foam, a padded wall) sets the stiffness of a pair.
+  Material robot_material = [] {
+    Material m;
+    m.stiffness = 1e6;
+    m.dissipation = 0.5;
+    return m;
+  }();
+  // Friction regularization (contact_law.h), m/s. Below the friction limit a contact creeps
+  // at about this speed instead of sticking; smaller values stick better but make the
+  // friction force stiff (mu f_n / v_slip), so the integrator takes smaller steps.
+  double v_slip = 1e-2;
+};
+
+class ContactModel {
+ public:
+  // Adds the force element for the robot's collision shapes (URDF <collision>).
+  ContactModel(const robot::Robot& robot, const std::vector<EnvironmentPart>& parts,
+               const ContactOptions& options, const SimTK::SimbodyMatterSubsystem& matter,
+               SimTK::GeneralForceSubsystem* forces);
+  ~ContactModel();
+  ContactModel(const ContactModel&) = delete;
+  ContactModel& operator=(const ContactModel&) = delete;
+
+  // Every touching pair at a state realized to Velocity, in a deterministic order.
+  std::vector<PairReport> CalcContacts(const SimTK::State& state) const;
+  const std::vector<EnvironmentPart>& parts() const;
+
+  struct Impl;  // internal; shared with the Simbody force element
+
+ private:
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace clampsim::contact

@@ -1,0 +1,182 @@
+// Contact inside the simulation loop: energy of a bouncing sphere, static equilibrium depth,
+// friction on a tilted plane, and the reports that logging and scripts read.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "robot/robot_description.h"
+#include "sim/simulation.h"
+
+namespace clampsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string WriteUrdf(const std::string& name, const std::string& text) {
+  const fs::path path = fs::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+// A 0.5 kg sphere of radius 5 cm on a vertical slider.
+std::string BallUrdf() {
+  return WriteUrdf("clampsim_ball.urdf", R"(<robot name="ball">
+  <link name="base"/>
+  <link name="ball">
+    <inertial><mass value="0.5"/><inertia ixx="5e-4" iyy="5e-4" izz="5e-4" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><sphere radius="0.05"/></geometry></collision>
+  </link>
+  <joint name="z" type="prismatic"><parent link="base"/><child link="ball"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="100" velocity="10"/></joint>
+</robot>)");
+}
+
+// A 1 kg box 10 x 10 x 5 cm on an x-z planar slider.
+std::string BlockUrdf() {
+  return WriteUrdf("clampsim_block.urdf", R"(<robot name="block">
+  <link name="base"/>
+  <link name="carriage"><inertial><mass value="1e-3"/><inertia ixx="1e-6" iyy="1e-6" izz="1e-6" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="block">
+    <inertial><mass value="1"/><inertia ixx="1e-3" iyy="1e-3" izz="1e-3" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><box size="0.1 0.1 0.05"/></geometry></collision>
+  </link>
+  <joint name="x" type="prismatic"><parent link="base"/><child link="carriage"/><axis xyz="1 0 0"/>
+    <limit lower="-10" upper="10" effort="100" velocity="10"/></joint>
+  <joint name="z" type="prismatic"><parent link="carriage"/><child link="block"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="100" velocity="10"/></joint>
+</robot>)");
+}
+
+robot::DriveParams NoDrive(int n) {
+  robot::DriveParams drive;
+  drive.joints.assign(n, robot::JointDriveParams{});
+  drive.tau_rate_max = 0;
+  return drive;
+}
+
+robot::RobotOptions Rigid() {
+  robot::RobotOptions o;
+  o.joints = robot::JointMode::kRigid;
+  o.joint_limits = false;
+  return o;
+}
+
+contact::EnvironmentPart Floor(double stiffness, double dissipation, double friction) {
+  contact::EnvironmentPart floor;
+  floor.name = "floor";
+  floor.shape = contact::Shape::Plane();
+  floor.material.stiffness = stiffness;
+  floor.material.dissipation = dissipation;
+  floor.material.friction = friction;
+  return floor;
+}
+
+contact::ContactOptions RigidCovers() {
+  contact::ContactOptions o;
+  o.robot_material.stiffness = 1e12;  // the robot side rigid: the floor's law alone acts
+  return o;
+}
+
+// Tests that with dissipation >= 0 a bouncing sphere never gains energy (kinetic + gravity +
+// contact elastic), and loses it when dissipation > 0.
+TEST(ContactSimTest, BouncingSphereNeverGainsEnergy) {
+  for (const double c : {0.0, 0.5}) {
+    SimulationOptions options;
+    options.accuracy = 1e-8;
+    options.duration = 1.0;
+    Simulation sim(options);
+    sim.AddRobot(robot::LoadUrdf(BallUrdf()), NoDrive(1), Rigid());
+    sim.SetContactOptions(RigidCovers());
+    sim.AddEnvironmentPart(Floor(2e4, c, 0));
+    sim.SetConfiguration(Eigen::VectorXd::Constant(1, 0.15), Eigen::VectorXd::Zero(1), false);
+    const double e0 = sim.energy();
+    double worst = 0, min_q = 1;
+    int touching_steps = 0;
+    for (int k = 0; k < 1000; ++k) {
+      sim.Step(1);
+      worst = std::max(worst, (sim.energy() - e0) / e0);
+      min_q = std::min(min_q, sim.q()(0));
+      touching_steps += sim.Contacts().empty() ? 0 : 1;
+    }
+    EXPECT_GT(touching_steps, 10) << "c = " << c;
+    EXPECT_LT(min_q, 0.05);  // it reached the floor
+    EXPECT_LT(worst, 1e-6) << "c = " << c;
+    if (c > 0) {
+      EXPECT_LT(sim.energy(), 0.9 * e0);
+    }
+  }
+}
+
+// Tests that a sphere resting on a linear floor settles at the depth m g / k within 1%.
+TEST(ContactSimTest, RestingDepthIsWeightOverStiffness) {
+  SimulationOptions options;
+  options.duration = 2.0;
+  Simulation sim(options);
+  sim.AddRobot(robot::LoadUrdf(BallUrdf()), NoDrive(1), Rigid());
+  sim.SetContactOptions(RigidCovers());
+  sim.AddEnvironmentPart(Floor(5e4, 2.0, 0));
+  sim.SetConfiguration(Eigen::VectorXd::Constant(1, 0.05), Eigen::VectorXd::Zero(1), false);
+  sim.Run();
+  const std::vector<contact::PairReport> contacts = sim.Contacts();
+  ASSERT_EQ(contacts.size(), 1u);
+  const double expected = 0.5 * 9.81 / 5e4;
+  EXPECT_NEAR(contacts[0].depth / expected, 1.0, 0.01);
+  EXPECT_NEAR(contacts[0].normal_force / (0.5 * 9.81), 1.0, 0.01);
+  EXPECT_EQ(contacts[0].link, "ball");
+  EXPECT_EQ(contacts[0].part, "floor");
+  EXPECT_TRUE(contacts[0].n_W.isApprox(Eigen::Vector3d::UnitZ(), 1e-9));
+}
+
+// Runs the block on the floor with gravity tilted by `angle` about y (a plane tilted the
+// other way) and returns how far it moved along x in 1 s.
+double SlideDistance(double angle, double mu) {
+  SimulationOptions options;
+  options.duration = 1.0;
+  options.gravity_W = 9.81 * Eigen::Vector3d(std::sin(angle), 0, -std::cos(angle));
+  Simulation sim(options);
+  sim.AddRobot(robot::LoadUrdf(BlockUrdf()), NoDrive(2), Rigid());
+  contact::ContactOptions contact_options = RigidCovers();
+  contact_options.robot_material.friction = mu;
+  contact_options.v_slip = 1e-3;  // sharp stiction for this test
+  sim.SetContactOptions(contact_options);
+  sim.AddEnvironmentPart(Floor(1e5, 1.0, mu));
+  // Start at rest on the floor at its equilibrium depth.
+  Eigen::VectorXd q(2);
+  q << 0, 0.025 - 9.81 * std::cos(angle) / 1e5;
+  sim.SetConfiguration(q, Eigen::VectorXd::Zero(2), false);
+  sim.Run();
+  return sim.q()(0);
+}
+
+// Tests that a block on a tilted plane sticks below atan(mu) and slides above it, with the
+// sliding acceleration g (sin a - mu cos a).
+TEST(ContactSimTest, BlockSticksBelowFrictionAngleAndSlidesAbove) {
+  const double mu = 0.5, critical = std::atan(mu);
+  const double stick = SlideDistance(0.8 * critical, mu);
+  const double slide = SlideDistance(1.2 * critical, mu);
+  std::printf("below atan(mu): %.3g m in 1 s; above: %.3g m\n", stick, slide);
+  EXPECT_LT(std::abs(stick), 5e-3);  // regularized friction creeps at about v_slip
+  const double a = 1.2 * critical;
+  const double expected = 0.5 * 9.81 * (std::sin(a) - mu * std::cos(a));  // x = a t^2 / 2
+  EXPECT_NEAR(slide / expected, 1.0, 0.05);
+}
+
+// Tests that environment parts are validated and named.
+TEST(ContactSimTest, BadEnvironmentIsNamed) {
+  Simulation sim(SimulationOptions{});
+  try {
+    sim.AddEnvironmentPart(Floor(-5, 0, 0.5));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "environment part 'floor': stiffness = -5.000000 is invalid: "
+                                     "expected a positive finite stiffness in N/m^exponent");
+  }
+  sim.AddEnvironmentPart(Floor(1e4, 0, 0.5));
+  EXPECT_THROW(sim.AddEnvironmentPart(Floor(1e4, 0, 0.5)), Error);  // duplicate name
+}
+
+}  // namespace
+}  // namespace clampsim::sim
