@@ -226,6 +226,40 @@ int BenchSim() {
 
 }  // namespace
 
+// Real-time factor of the flexible Panda pressing a spring-mounted hand into the wall, next to
+// the same run with no wall and no hand.
+int BenchContact() {
+  const fs::path tmp = fs::temp_directory_path() / ("clampsim-bench-contact-" + std::to_string(::getpid()));
+  std::vector<double> with_contact, without;
+  double peak = 0;
+  for (int r = 0; r < 3; ++r) {
+    lua::ScriptOptions options;
+    options.path = DataPath("scripts/hand_wall_press.lua");
+    options.out_dir = (tmp / "contact").string();
+    lua::RunScript(options);
+    nlohmann::json s = nlohmann::json::parse(std::ifstream(tmp / "contact" / "summary.json"));
+    with_contact.push_back(s["t_end"].get<double>() / s["wall_time_s"].get<double>());
+    peak = s["results"]["peak_hand_force_N"].get<double>();
+    options.out_dir = (tmp / "free").string();
+    options.sets = {{"contact", "false"}};
+    lua::RunScript(options);
+    s = nlohmann::json::parse(std::ifstream(tmp / "free" / "summary.json"));
+    without.push_back(s["t_end"].get<double>() / s["wall_time_s"].get<double>());
+  }
+  fs::remove_all(tmp);
+  const double rtf_contact = Median(with_contact), rtf_free = Median(without);
+  std::printf("benchmark contact: scripts/hand_wall_press.lua, 3 s simulated, flexible Panda,\n");
+  std::printf("joint impedance at 1 kHz, median of 3 interleaved runs\n\n");
+  std::printf("%-40s %10s\n", "variant", "RTF");
+  std::printf("%-40s %10.2f\n", "hand pressed into the wall (contact)", rtf_contact);
+  std::printf("%-40s %10.2f\n", "same motion, no wall and no hand", rtf_free);
+  std::printf("\npeak force on the hand: %.1f N\n\n", peak);
+  std::printf("rtf_contact: %.2f\n", rtf_contact);
+  std::printf("rtf_free: %.2f\n", rtf_free);
+  std::printf("contact_slowdown: %.2f\n", rtf_free / rtf_contact);
+  return 0;
+}
+
 struct Benchmark {
   const char* name;
   const char* description;
@@ -238,6 +272,10 @@ const Benchmark kBenchmarks[] = {
      "real-time factor of the default experiment: flexible, rigid, and the\n"
      "        flexible model in a bare Simbody loop (engine overhead as a ratio)",
      BenchSim},
+    {"contact",
+     "real-time factor of the Panda pressing a spring-mounted hand into the wall,\n"
+     "        next to the same run without contact",
+     BenchContact},
 };
 
 int RunBenchmark(const std::string& name) {

@@ -10,6 +10,7 @@ namespace {
 
 constexpr int kRobotGroup = 0;
 constexpr int kEnvironmentGroup = 1;
+constexpr int kBodyPartGroup = 2;
 
 Shape ToShape(const robot::CollisionShapeDescription& d) {
   using Kind = robot::CollisionShapeDescription::Kind;
@@ -33,62 +34,78 @@ struct ContactModel::Impl {
   ContactOptions options;
   // ODE geoms hold poses: updating them is a cache write, invisible to Simbody's State.
   mutable CollisionWorld world;
-  struct RobotGeom {
-    int geom;
-    std::string link;
-    SimTK::MobilizedBodyIndex body;
+  // Every geom, indexed by its CollisionWorld id.
+  struct Geom {
+    std::string name;
+    SimTK::MobilizedBodyIndex body;  // Ground for static geoms
     SimTK::Transform X_BG;
+    bool moving;
+    Material material;
   };
-  std::vector<RobotGeom> robot_geoms;  // indexed by geom id (robot geoms are added first)
-  std::vector<int> part_of_geom;       // geom id -> part index (-1 for robot geoms)
-  std::vector<Material> pair_material; // per part: Combine(robot, part)
+  std::vector<Geom> geoms;
 
   struct Evaluated {
     PairReport report;
-    int part;
-    SimTK::MobilizedBodyIndex body;
-    SimTK::Vec3 p_B;  // contact point in the link's body frame
+    double elastic_energy;
+    SimTK::MobilizedBodyIndex body_a, body_b;
+    SimTK::Vec3 p_A, p_B;  // contact point in each body's frame
   };
 
-  // (q, u) => patches => forces on robot bodies.
+  void Add(const Shape& shape, int group, const std::string& name,
+           SimTK::MobilizedBodyIndex body, const SimTK::Transform& X_BG, const Material& m) {
+    const bool moving = body != SimTK::GroundIndex;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    if (!moving) X = robot::internal::ToIsometry(X_BG);
+    const int id = world.Add(shape, group, X);
+    geoms.resize(id + 1);
+    geoms[id] = {name, body, X_BG, moving, m};
+  }
+
+  // (q, u) => patches => forces, for every checked pair of groups.
   std::vector<Evaluated> Evaluate(const SimTK::State& s) const {
-    for (const RobotGeom& g : robot_geoms) {
-      const SimTK::Transform X_WG = matter->getMobilizedBody(g.body).getBodyTransform(s) * g.X_BG;
-      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) X.linear()(r, c) = X_WG.R()[r][c];
-        X.translation()(r) = X_WG.p()[r];
-      }
-      world.SetPose(g.geom, X);
+    for (size_t id = 0; id < geoms.size(); ++id) {
+      const Geom& g = geoms[id];
+      if (!g.moving) continue;
+      world.SetPose(static_cast<int>(id), robot::internal::ToIsometry(
+          matter->getMobilizedBody(g.body).getBodyTransform(s) * g.X_BG));
     }
     std::vector<Evaluated> out;
-    for (const ContactPatch& patch : world.Collide(kRobotGroup, kEnvironmentGroup)) {
-      const RobotGeom& g = robot_geoms[patch.geom_a];
-      const int part = part_of_geom[patch.geom_b];
-      const Material& m = pair_material[part];
-      const SimTK::MobilizedBody& body = matter->getMobilizedBody(g.body);
-      const SimTK::Vec3 p_B = body.findStationAtGroundPoint(s, ToVec3(patch.p_WC));
-      // The part is static: the sliding and approach velocities are the link point's.
-      const Eigen::Vector3d v_WC = ToEigen(body.findStationVelocityInGround(s, p_B));
-      const double depth_rate = -v_WC.dot(patch.n_W);
-      const double f_n = CalcNormalForce(m, patch.depth, depth_rate);
-      const Eigen::Vector3d v_t = v_WC - v_WC.dot(patch.n_W) * patch.n_W;
-      const Eigen::Vector3d f_t = CalcFrictionForce(m.friction, f_n, v_t, options.v_slip);
-      Evaluated e;
-      e.part = part;
-      e.body = g.body;
-      e.p_B = p_B;
-      PairReport& r = e.report;
-      r.link = g.link;
-      r.part = parts[part].name;
-      r.p_WC = patch.p_WC;
-      r.n_W = patch.n_W;
-      r.depth = patch.depth;
-      r.normal_force = f_n;
-      r.f_C_W = f_n * patch.n_W + f_t;
-      r.area = patch.area;
-      r.pressure = patch.area > 0 ? f_n / patch.area : 0.0;
-      out.push_back(e);
+    for (const auto& [group_a, group_b] : {std::pair{kRobotGroup, kEnvironmentGroup},
+                                           std::pair{kRobotGroup, kBodyPartGroup},
+                                           std::pair{kBodyPartGroup, kEnvironmentGroup}}) {
+      for (const ContactPatch& patch : world.Collide(group_a, group_b)) {
+        const Geom& a = geoms[patch.geom_a];
+        const Geom& b = geoms[patch.geom_b];
+        if (!a.moving && !b.moving) continue;  // e.g. a fixed body part on the wall
+        const Material m = Combine(a.material, b.material);
+        const SimTK::MobilizedBody& body_a = matter->getMobilizedBody(a.body);
+        const SimTK::MobilizedBody& body_b = matter->getMobilizedBody(b.body);
+        const SimTK::Vec3 p_W = ToVec3(patch.p_WC);
+        Evaluated e;
+        e.body_a = a.body;
+        e.body_b = b.body;
+        e.p_A = body_a.findStationAtGroundPoint(s, p_W);
+        e.p_B = body_b.findStationAtGroundPoint(s, p_W);
+        // Relative velocity of a's material point against b's at the contact point.
+        const Eigen::Vector3d v = ToEigen(body_a.findStationVelocityInGround(s, e.p_A) -
+                                          body_b.findStationVelocityInGround(s, e.p_B));
+        const double depth_rate = -v.dot(patch.n_W);
+        const double f_n = CalcNormalForce(m, patch.depth, depth_rate);
+        const Eigen::Vector3d v_t = v - v.dot(patch.n_W) * patch.n_W;
+        const Eigen::Vector3d f_t = CalcFrictionForce(m.friction, f_n, v_t, options.v_slip);
+        e.elastic_energy = m.stiffness * std::pow(patch.depth, m.exponent + 1) / (m.exponent + 1);
+        PairReport& r = e.report;
+        r.link = a.name;
+        r.part = b.name;
+        r.p_WC = patch.p_WC;
+        r.n_W = patch.n_W;
+        r.depth = patch.depth;
+        r.normal_force = f_n;
+        r.f_C_W = f_n * patch.n_W + f_t;
+        r.area = patch.area;
+        r.pressure = patch.area > 0 ? f_n / patch.area : 0.0;
+        out.push_back(e);
+      }
     }
     return out;
   }
@@ -104,8 +121,13 @@ class ContactForceElement final : public SimTK::Force::Custom::Implementation {
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
     for (const auto& e : model_->Evaluate(s)) {
-      model_->matter->getMobilizedBody(e.body).applyForceToBodyPoint(
-          s, e.p_B, ToVec3(e.report.f_C_W), body_forces);
+      const SimTK::Vec3 f_W = ToVec3(e.report.f_C_W);
+      model_->matter->getMobilizedBody(e.body_a).applyForceToBodyPoint(s, e.p_A, f_W,
+                                                                       body_forces);
+      if (e.body_b != SimTK::GroundIndex) {
+        model_->matter->getMobilizedBody(e.body_b).applyForceToBodyPoint(s, e.p_B, -f_W,
+                                                                         body_forces);
+      }
     }
   }
 
@@ -113,10 +135,7 @@ class ContactForceElement final : public SimTK::Force::Custom::Implementation {
   // meaningful while touching (the dissipative and friction parts store none).
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
     double pe = 0;
-    for (const auto& e : model_->Evaluate(s)) {
-      const Material& m = model_->pair_material[e.part];
-      pe += m.stiffness * std::pow(e.report.depth, m.exponent + 1) / (m.exponent + 1);
-    }
+    for (const auto& e : model_->Evaluate(s)) pe += e.elastic_energy;
     return pe;
   }
 
@@ -129,6 +148,7 @@ class ContactForceElement final : public SimTK::Force::Custom::Implementation {
 }  // namespace
 
 ContactModel::ContactModel(const robot::Robot& robot, const std::vector<EnvironmentPart>& parts,
+                           const std::vector<BodyPartGeometry>& body_parts,
                            const ContactOptions& options,
                            const SimTK::SimbodyMatterSubsystem& matter,
                            SimTK::GeneralForceSubsystem* forces)
@@ -141,24 +161,30 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
   if (!(options.v_slip > 0)) throw Error("contact: v_slip must be > 0 m/s");
   const robot::RobotDescription& d = robot.description();
   for (size_t l = 0; l < d.links.size(); ++l) {
-    const robot::internal::LinkFrame& frame = robot::internal::GetLinkFrame(robot, static_cast<int>(l));
+    const robot::internal::LinkFrame& frame =
+        robot::internal::GetLinkFrame(robot, static_cast<int>(l));
     for (const auto& c : d.links[l].collisions) {
-      Eigen::Isometry3d X_LG = c.X_LG;
-      const SimTK::Transform X_BG = frame.X_BL * robot::internal::ToTransform(X_LG);
-      const int geom = im.world.Add(ToShape(c), kRobotGroup, Eigen::Isometry3d::Identity());
-      im.robot_geoms.push_back({geom, d.links[l].name, frame.body, X_BG});
-      im.part_of_geom.push_back(-1);
+      im.Add(ToShape(c), kRobotGroup, d.links[l].name, frame.body,
+             frame.X_BL * robot::internal::ToTransform(c.X_LG), options.robot_material);
     }
   }
   std::vector<std::string> names;
-  for (const EnvironmentPart& p : parts) {
+  auto unique = [&names](const std::string& name) {
     for (const auto& n : names)
-      if (n == p.name) throw Error("environment: two parts are named '" + p.name + "'");
-    names.push_back(p.name);
+      if (n == name) throw Error("contact: two parts are named '" + name + "'");
+    names.push_back(name);
+  };
+  for (const EnvironmentPart& p : parts) {
+    unique(p.name);
     p.material.Validate("environment part '" + p.name + "'");
-    im.world.Add(p.shape, kEnvironmentGroup, p.X_WP);
-    im.part_of_geom.push_back(static_cast<int>(&p - parts.data()));
-    im.pair_material.push_back(Combine(options.robot_material, p.material));
+    im.Add(p.shape, kEnvironmentGroup, p.name, SimTK::GroundIndex,
+           robot::internal::ToTransform(p.X_WP), p.material);
+  }
+  for (const BodyPartGeometry& b : body_parts) {
+    unique(b.name);
+    b.material.Validate("body part '" + b.name + "'");
+    im.Add(b.shape, kBodyPartGroup, b.name, SimTK::MobilizedBodyIndex(b.body),
+           robot::internal::ToTransform(b.X_BG), b.material);
   }
   SimTK::Force::Custom(*forces, new ContactForceElement(impl_));
 }

@@ -1,8 +1,9 @@
 #pragma once
-// Compliant contact between the robot and static environment parts, as one Simbody force
-// evaluated at every integrator stage: ODE finds the patches (collision_world.h), the contact
-// law (contact_law.h) turns depth, depth rate and sliding velocity into a force on the robot
-// link at the contact point, and the opposite force goes to the (static) part.
+// Compliant contact between the robot, body parts and static environment parts, as one
+// Simbody force evaluated at every integrator stage: ODE finds the patches
+// (collision_world.h), the contact law (contact_law.h) turns depth, depth rate and sliding
+// velocity into a force at the contact point, applied to both bodies. Pairs checked: robot
+// link - environment part, robot link - body part, body part - environment part.
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,7 +32,18 @@ struct EnvironmentPart {
   Material material;
 };
 
-// What one touching (link, part) pair does at a state.
+// A body part in the contact model: its shape on a Simbody body (a moving mount), or fixed
+// in the world when `body` is Ground (index 0).
+struct BodyPartGeometry {
+  std::string name;
+  Shape shape;
+  int body = 0;  // Simbody MobilizedBodyIndex carrying the part (0: Ground, a fixed part)
+  Eigen::Isometry3d X_BG = Eigen::Isometry3d::Identity();  // shape pose on that body
+  Material material;
+};
+
+// What one touching pair does at a state. `link` names the first body (a robot link, or a
+// body part touching the environment), `part` the second (an environment or body part).
 struct PairReport {
   std::string link, part;
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  // contact point (deepest), W
@@ -62,8 +74,8 @@ class ContactModel {
  public:
   // Adds the force element for the robot's collision shapes (URDF <collision>).
   ContactModel(const robot::Robot& robot, const std::vector<EnvironmentPart>& parts,
-               const ContactOptions& options, const SimTK::SimbodyMatterSubsystem& matter,
-               SimTK::GeneralForceSubsystem* forces);
+               const std::vector<BodyPartGeometry>& body_parts, const ContactOptions& options,
+               const SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem* forces);
   ~ContactModel();
   ContactModel(const ContactModel&) = delete;
   ContactModel& operator=(const ContactModel&) = delete;

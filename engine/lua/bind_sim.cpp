@@ -4,6 +4,7 @@
 #include "lua/bindings.h"
 #include "lua/drive_params_file.h"
 #include "lua/lua_util.h"
+#include "lua/scene_files.h"
 #include "robot/robot_description.h"
 
 namespace clampsim::lua {
@@ -22,82 +23,6 @@ sim::Simulation::Callback MakeCallback(lua_State* L, int fn_index, int sim_index
     lua_rawgeti(L, LUA_REGISTRYINDEX, sim_ref);
     ProtectedCall(L, 1, 0);
   };
-}
-
-// {xyz = {x, y, z}, rpy = {roll, pitch, yaw}} (fixed-axis X-Y-Z, as URDF) on top of the stack.
-Eigen::Isometry3d ReadPose(lua_State* L, int index, const std::string& ctx) {
-  CheckKeys(L, index, {"xyz", "rpy"}, ctx);
-  const Eigen::Vector3d xyz = OptVectorField(L, index, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
-  const Eigen::Vector3d rpy = OptVectorField(L, index, "rpy", 3, Eigen::Vector3d::Zero(), ctx);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = xyz;
-  X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  return X;
-}
-
-contact::Material ReadMaterial(lua_State* L, int index, const std::string& ctx,
-                               std::vector<std::string> keys = {}) {
-  contact::Material m;
-  keys.insert(keys.end(), {"stiffness", "exponent", "dissipation", "friction"});
-  CheckKeys(L, index, keys, ctx);
-  m.stiffness = OptNumberField(L, index, "stiffness", m.stiffness, ctx);
-  m.exponent = OptNumberField(L, index, "exponent", m.exponent, ctx);
-  m.dissipation = OptNumberField(L, index, "dissipation", m.dissipation, ctx);
-  m.friction = OptNumberField(L, index, "friction", m.friction, ctx);
-  m.Validate(ctx);
-  return m;
-}
-
-// One environment part table (see README: sim:environment).
-contact::EnvironmentPart ReadPart(lua_State* L, int index, const std::string& ctx) {
-  index = lua_absindex(L, index);
-  if (!lua_istable(L, index)) throw Error(ctx + ": each part must be a table");
-  CheckKeys(L, index,
-            {"name", "box", "sphere", "cylinder", "capsule", "plane", "mesh", "pose", "material"},
-            ctx);
-  contact::EnvironmentPart part;
-  part.name = OptStringField(L, index, "name", "", ctx);
-  if (part.name.empty()) throw Error(ctx + ": a part needs a name");
-  const std::string where = ctx + " part '" + part.name + "'";
-  int shapes = 0;
-  if (HasField(L, index, "box")) {
-    const Eigen::Vector3d v = OptVectorField(L, index, "box", 3, Eigen::Vector3d::Zero(), where);
-    part.shape = contact::Shape::Box(v.x(), v.y(), v.z());
-    ++shapes;
-  }
-  if (HasField(L, index, "sphere")) {
-    part.shape = contact::Shape::Sphere(OptNumberField(L, index, "sphere", 0, where));
-    ++shapes;
-  }
-  if (HasField(L, index, "cylinder")) {
-    const Eigen::VectorXd v = OptVectorField(L, index, "cylinder", 2, Eigen::Vector2d::Zero(), where);
-    part.shape = contact::Shape::Cylinder(v(0), v(1));
-    ++shapes;
-  }
-  if (HasField(L, index, "capsule")) {
-    const Eigen::VectorXd v = OptVectorField(L, index, "capsule", 2, Eigen::Vector2d::Zero(), where);
-    part.shape = contact::Shape::Capsule(v(0), v(1));
-    ++shapes;
-  }
-  if (OptBoolField(L, index, "plane", false, where)) {
-    part.shape = contact::Shape::Plane();
-    ++shapes;
-  }
-  if (HasField(L, index, "mesh")) {
-    part.shape = contact::Shape::Mesh(ResolvePath(L, OptStringField(L, index, "mesh", "", where)));
-    ++shapes;
-  }
-  if (shapes != 1)
-    throw Error(where + ": give exactly one of box, sphere, cylinder, capsule, plane, mesh");
-  if (lua_getfield(L, index, "pose") == LUA_TTABLE) part.X_WP = ReadPose(L, -1, where + " pose");
-  lua_pop(L, 1);
-  if (lua_getfield(L, index, "material") == LUA_TTABLE)
-    part.material = ReadMaterial(L, -1, where + " material");
-  lua_pop(L, 1);
-  return part;
 }
 
 double SetOr(ScriptContext& context, const std::string& key, double value) {

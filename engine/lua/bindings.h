@@ -43,6 +43,7 @@ void PushRobot(lua_State* L, const SimPtr& sim);
 // Each adds its functions to the module table on top of the stack and creates its metatables.
 void RegisterSim(lua_State* L);      // bind_sim.cpp: clampsim.new and the Simulation type
 void RegisterRobot(lua_State* L);    // bind_robot.cpp: Robot and Controller types
+void RegisterScene(lua_State* L);    // bind_scene.cpp: body parts and zones (after RegisterSim)
 void RegisterClamp(lua_State* L);    // bind_clamp.cpp: OBB geometry (clampsim.obb_distance ...)
 void RegisterControl(lua_State* L);  // bind_control.cpp: plant-independent control laws
 int OpenModule(lua_State* L);        // module.cpp: pushes the clampsim table

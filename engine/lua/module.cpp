@@ -82,6 +82,7 @@ int OpenModule(lua_State* L) {
   lua_newtable(L);
   RegisterSim(L);
   RegisterRobot(L);
+  RegisterScene(L);
   RegisterClamp(L);
   RegisterControl(L);
   lua_pushcfunction(L, l_param);

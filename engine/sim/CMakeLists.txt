@@ -1,4 +1,4 @@
 add_library(clampsim_sim STATIC simulation.cpp csv_log.cpp)
-target_link_libraries(clampsim_sim PUBLIC clampsim_control clampsim_robot clampsim_contact
+target_link_libraries(clampsim_sim PUBLIC clampsim_control clampsim_robot clampsim_contact clampsim_scene
                       PRIVATE nlohmann_json::nlohmann_json)
 add_subdirectory(test)

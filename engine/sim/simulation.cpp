@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
+#include "robot/simbody_builder.h"
 #include "sim/csv_log.h"
 
 namespace clampsim::sim {
@@ -65,6 +66,11 @@ struct Signal {
 }  // namespace
 
 struct Simulation::Impl {
+  struct SprungPart {
+    SimTK::MobilizedBody::Translation body;
+    std::vector<SimTK::Force::MobilityLinearSpring> springs;  // x, y, z of the rest frame
+  };
+  std::vector<SprungPart> sprung;  // parallel to Simulation::body_parts_; empty body if fixed
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter{system};
   SimTK::GeneralForceSubsystem forces{system};
@@ -149,6 +155,91 @@ void Simulation::SetContactOptions(const contact::ContactOptions& options) {
   contact_options_ = options;
 }
 
+void Simulation::AddBodyPart(const BodyPartSpec& spec) {
+  if (impl_->topology_realized)
+    throw Error("sim:bodypart: add body parts before setting state or running");
+  for (const auto& p : parts_)
+    if (p.name == spec.name) throw Error("sim:bodypart: '" + spec.name + "' is already a part");
+  for (const auto& b : body_parts_)
+    if (b.name == spec.name) throw Error("sim:bodypart: two body parts are named '" + spec.name + "'");
+  if (!(spec.mount_stiffness > 0))
+    throw Error("sim:bodypart '" + spec.name + "': mount stiffness must be > 0 N/m");
+  Impl::SprungPart sprung;
+  if (!spec.fixed) {
+    const double m = spec.region.m_eff;
+    // Inertia of a solid sphere of 5 cm radius: the part does not rotate on its mount anyway.
+    SimTK::Body::Rigid body(SimTK::MassProperties(m, SimTK::Vec3(0),
+                                                  SimTK::UnitInertia::sphere(0.05) * m));
+    sprung.body = SimTK::MobilizedBody::Translation(
+        impl_->matter.updGround(), robot::internal::ToTransform(spec.X_WP), body,
+        SimTK::Transform());
+    const double damping =
+        spec.mount_damping >= 0 ? spec.mount_damping : 2 * std::sqrt(spec.mount_stiffness * m);
+    for (int i = 0; i < 3; ++i) {
+      sprung.springs.emplace_back(impl_->forces, sprung.body, SimTK::MobilizerQIndex(i),
+                                  spec.mount_stiffness, 0.0);
+      SimTK::Force::MobilityLinearDamper(impl_->forces, sprung.body, SimTK::MobilizerUIndex(i),
+                                         damping);
+    }
+    // The person carries the part's weight: the mount holds it at its rest pose.
+    const Eigen::Vector3d lift = -m * options_.gravity_W;
+    SimTK::Force::ConstantForce(impl_->forces, sprung.body, SimTK::Vec3(0),
+                                SimTK::Vec3(lift.x(), lift.y(), lift.z()));
+  }
+  impl_->sprung.push_back(sprung);
+  body_parts_.push_back(spec);
+}
+
+static int FindBodyPart(const std::vector<BodyPartSpec>& parts, const std::string& name) {
+  for (size_t i = 0; i < parts.size(); ++i)
+    if (parts[i].name == name) return static_cast<int>(i);
+  throw Error("no body part named '" + name + "'");
+}
+
+Eigen::Vector3d Simulation::BodyPartPosition(const std::string& name) const {
+  const int i = FindBodyPart(body_parts_, name);
+  if (body_parts_[i].fixed || !impl_->topology_realized) return body_parts_[i].X_WP.translation();
+  impl_->system.realize(impl_->state(), SimTK::Stage::Position);
+  const SimTK::Vec3 p = impl_->sprung[i].body.getBodyOriginLocation(impl_->state());
+  return Eigen::Vector3d(p[0], p[1], p[2]);
+}
+
+void Simulation::SetBodyPartRest(const std::string& name, const Eigen::Vector3d& p_W) {
+  const int i = FindBodyPart(body_parts_, name);
+  if (body_parts_[i].fixed) throw Error("body part '" + name + "' is fixed: it has no rest pose");
+  EnsureStarted();
+  // The mount springs pull toward q0, the rest position in the initial rest frame.
+  const Eigen::Vector3d q0 = body_parts_[i].X_WP.inverse() * p_W;
+  SimTK::State& s = impl_->upd_state();
+  for (int k = 0; k < 3; ++k) impl_->sprung[i].springs[k].setQZero(s, q0(k));
+}
+
+void Simulation::AddZone(const scene::Zone& zone, const scene::BodyPartDatabase& db) {
+  for (const auto& z : zones_)
+    if (z.name == zone.name) throw Error("sim:zone: two zones are named '" + zone.name + "'");
+  if (!(zone.size.minCoeff() > 0)) throw Error("sim:zone '" + zone.name + "': size must be positive");
+  scene::ResolveZone(zone, db);  // checks the items
+  zones_.push_back(zone);
+  zone_db_ = db;
+}
+
+scene::ZoneLimits Simulation::ZoneLimitsAt(const Eigen::Vector3d& p_W,
+                                           std::vector<std::string>* zone_names) const {
+  return scene::ResolveAt(zones_, zone_db_, p_W, zone_names);
+}
+
+void Simulation::CheckInitialOverlaps() {
+  for (const contact::PairReport& r : Contacts()) {
+    for (const BodyPartSpec& b : body_parts_) {
+      if (r.link != b.name || r.depth <= b.overlap_tolerance) continue;
+      std::ostringstream msg;
+      msg << "body part '" << b.name << "' overlaps '" << r.part << "' by " << r.depth * 1e3
+          << " mm at the start (tolerance " << b.overlap_tolerance * 1e3 << " mm): move it out";
+      throw Error(msg.str());
+    }
+  }
+}
+
 std::vector<contact::PairReport> Simulation::Contacts() const {
   if (!contact_) return {};
   impl_->system.realize(impl_->state(), SimTK::Stage::Velocity);
@@ -157,9 +248,23 @@ std::vector<contact::PairReport> Simulation::Contacts() const {
 
 void Simulation::EnsureStarted() {
   if (impl_->topology_realized) return;
-  if (robot_ && !parts_.empty()) {
-    contact_ = std::make_unique<contact::ContactModel>(*robot_, parts_, contact_options_,
-                                                       impl_->matter, &impl_->forces);
+  if (robot_ && (!parts_.empty() || !body_parts_.empty())) {
+    std::vector<contact::BodyPartGeometry> geometry;
+    for (size_t i = 0; i < body_parts_.size(); ++i) {
+      const BodyPartSpec& b = body_parts_[i];
+      contact::BodyPartGeometry g;
+      g.name = b.name;
+      g.shape = b.item.shape;
+      g.body = b.fixed ? 0 : static_cast<int>(impl_->sprung[i].body.getMobilizedBodyIndex());
+      g.X_BG = b.fixed ? b.X_WP : Eigen::Isometry3d::Identity();
+      g.material.stiffness = 2 * b.region.k_eff;
+      g.material.dissipation = b.dissipation;
+      g.material.friction = b.friction;
+      geometry.push_back(g);
+    }
+    contact_ = std::make_unique<contact::ContactModel>(*robot_, parts_, geometry,
+                                                       contact_options_, impl_->matter,
+                                                       &impl_->forces);
   }
   impl_->default_state = impl_->system.realizeTopology();
   impl_->topology_realized = true;
@@ -310,6 +415,7 @@ void Simulation::Log(const std::vector<std::string>& signals, double every) {
       const std::string field = second == std::string::npos ? "" : name.substr(second + 1);
       bool known_part = false;
       for (const auto& p : parts_) known_part = known_part || p.name == part;
+      for (const auto& b : body_parts_) known_part = known_part || b.name == part;
       if (!known_part)
         throw Error("sim:log: '" + name + "': no environment part named '" + part + "'");
       if (field != "force" && field != "normal_force" && field != "depth" && field != "area" &&
@@ -481,6 +587,7 @@ void Simulation::Step(int64_t n) {
   EnsureStarted();
   Impl& im = *impl_;
   if (!im.integrator) {
+    CheckInitialOverlaps();  // on the default state, before the integrator owns it
     switch (options_.integrator[2]) {
       case 'f':
         im.integrator = std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(im.system);

@@ -24,6 +24,7 @@
 #include "control/joint_controllers.h"
 #include "robot/rigid_model.h"
 #include "robot/robot.h"
+#include "scene/body_parts.h"
 
 namespace clampsim::sim {
 
@@ -41,6 +42,23 @@ struct SimulationOptions {
   bool progress = false;     // one progress line on stderr
   std::string script;        // for the summary
   std::map<std::string, std::string> parameters;  // for the summary
+};
+
+// A body part placed in the scene: fixed to the world, or on a spring-damper to a rest pose
+// that stands for the person's arm or body (it translates, it does not rotate; the mount also
+// carries the part's weight). Its contact faces get stiffness 2 k_eff: clamped between two
+// rigid surfaces, the part then deforms as ISO/TS 15066's effective spring k_eff.
+struct BodyPartSpec {
+  std::string name;  // instance name, used in logs and reports ("hand")
+  scene::BodyPartItem item;
+  scene::IsoRegion region;
+  bool fixed = false;
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();  // pose (the rest pose if sprung)
+  double mount_stiffness = 200;  // N/m. Assumption: a relaxed arm holding its posture
+  double mount_damping = -1;     // N s/m; < 0: critical for m_eff, 2 sqrt(k m)
+  double dissipation = 1.0;      // contact Hunt-Crossley c, s/m. Assumption: soft tissue
+  double friction = 0.5;         // skin on the robot's covers. Assumption
+  double overlap_tolerance = 1e-3;  // m, allowed overlap with the environment at start
 };
 
 struct SensorNoise {  // standard deviations of additive Gaussian noise
@@ -76,6 +94,15 @@ class Simulation {
   const std::vector<contact::EnvironmentPart>& environment() const { return parts_; }
   // Every touching (link, part) pair now.
   std::vector<contact::PairReport> Contacts() const;
+  void AddBodyPart(const BodyPartSpec& spec);
+  const std::vector<BodyPartSpec>& body_parts() const { return body_parts_; }
+  Eigen::Vector3d BodyPartPosition(const std::string& name) const;  // p_WP now
+  void SetBodyPartRest(const std::string& name, const Eigen::Vector3d& p_W);  // sprung parts
+  // Collaborative zones (thesis 2.1.1); the database resolves their items.
+  void AddZone(const scene::Zone& zone, const scene::BodyPartDatabase& db);
+  scene::ZoneLimits ZoneLimitsAt(const Eigen::Vector3d& p_W,
+                                 std::vector<std::string>* zone_names = nullptr) const;
+  const std::vector<scene::Zone>& zones() const { return zones_; }
 
   // Robot state between steps (before or during a run, from callbacks).
   void SetConfiguration(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, bool preload);
@@ -124,6 +151,7 @@ class Simulation {
  private:
   struct Impl;
   void EnsureStarted();
+  void CheckInitialOverlaps();
   void WriteSummary() const;
   void StepOnce();
   void CheckDivergence();
@@ -136,6 +164,9 @@ class Simulation {
   std::vector<contact::EnvironmentPart> parts_;
   contact::ContactOptions contact_options_;
   std::unique_ptr<contact::ContactModel> contact_;
+  std::vector<BodyPartSpec> body_parts_;
+  std::vector<scene::Zone> zones_;
+  scene::BodyPartDatabase zone_db_;
   SensorNoise noise_;
   std::mt19937_64 rng_;
   int64_t step_ = 0;

@@ -189,5 +189,15 @@ TEST(CollisionWorldTest, BadShapesAreNamed) {
   EXPECT_THROW(world.Add(Shape::Box(0.1, 0, 0.1), 0, Eigen::Isometry3d::Identity()), Error);
 }
 
+// Tests that the meshes shipped with the environments are closed and outward, so contact
+// depths against them are meaningful.
+TEST(CollisionWorldTest, ShippedEnvironmentMeshesAreClosed) {
+  const geometry::TriangleMesh wedge =
+      geometry::LoadMesh(std::string(CLAMPSIM_SOURCE_DIR) + "/environments/meshes/wedge.obj");
+  const geometry::MeshCheck check = geometry::CheckMesh(wedge);
+  EXPECT_TRUE(check.outward()) << geometry::Describe(check);
+  EXPECT_NEAR(check.volume, 0.5 * 0.2 * 0.1 * 0.12, 1e-9);
+}
+
 }  // namespace
 }  // namespace clampsim::contact

@@ -293,6 +293,33 @@ TEST_F(ScriptTest, ResultsOnlySimulationWritesTablesAndSummary) {
   EXPECT_EQ(summary["results"]["x"].get<double>(), 3);
 }
 
+// Tests that scene input errors name the script line and the bad entry.
+TEST_F(ScriptTest, SceneErrorsAreNamed) {
+  const std::string item = Write("item.lua",
+                                 "local sim = clampsim.new{}\n"
+                                 "sim:robot('" + kPanda + "')\n"
+                                 "sim:bodypart('m_tail')\n");
+  EXPECT_EQ(RunForError(item), item + ":3: unknown body-part item 'm_tail' (known: m_hand, m_head, "
+                                      "m_abdominal_region, m_above_legs, m_legs)");
+  const std::string zone = Write("zone.lua",
+                                 "local sim = clampsim.new{}\n"
+                                 "sim:zone{ name = 'cell', box = { center = { 0, 0, 0 }, size = { 1, 1, 1 } } }\n");
+  EXPECT_EQ(RunForError(zone), zone + ":2: zone 'cell' holds no body-part items");
+  const std::string stiffness = Write("stiff.lua",
+                                      "local sim = clampsim.new{}\n"
+                                      "sim:environment{ parts = { { name = 'w', box = { 1, 1, 1 }, "
+                                      "material = { stiffness = -1 } } } }\n");
+  EXPECT_EQ(RunForError(stiffness),
+            stiffness + ":2: sim:environment part 'w' material: stiffness = -1.000000 is invalid: "
+                        "expected a positive finite stiffness in N/m^exponent");
+  const std::string mesh = Write("mesh.lua",
+                                 "local sim = clampsim.new{}\n"
+                                 "sim:robot('" + kPanda + "')\n"
+                                 "sim:environment{ parts = { { name = 'm', mesh = 'no/such.stl' } } }\n"
+                                 "sim:run()\n");
+  EXPECT_EQ(RunForError(mesh), mesh + ":3: mesh file 'no/such.stl' not found");
+}
+
 // Tests that two simulations of one script get separate output folders.
 TEST_F(ScriptTest, SecondSimulationGetsItsOwnFolder) {
   const std::string script = Write("two.lua",

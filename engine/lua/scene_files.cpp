@@ -1,0 +1,153 @@
+#include "lua/scene_files.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include "lua/bindings.h"
+#include "lua/lua_util.h"
+
+namespace clampsim::lua {
+
+// {xyz = {x, y, z}, rpy = {roll, pitch, yaw}} (fixed-axis X-Y-Z, as URDF) on top of the stack.
+Eigen::Isometry3d ReadPose(lua_State* L, int index, const std::string& ctx) {
+  CheckKeys(L, index, {"xyz", "rpy"}, ctx);
+  const Eigen::Vector3d xyz = OptVectorField(L, index, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
+  const Eigen::Vector3d rpy = OptVectorField(L, index, "rpy", 3, Eigen::Vector3d::Zero(), ctx);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = xyz;
+  X.linear() = RotationFromRpy(rpy);
+  return X;
+}
+
+Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+contact::Material ReadMaterial(lua_State* L, int index, const std::string& ctx,
+                               std::vector<std::string> keys) {
+  contact::Material m;
+  keys.insert(keys.end(), {"stiffness", "exponent", "dissipation", "friction"});
+  CheckKeys(L, index, keys, ctx);
+  m.stiffness = OptNumberField(L, index, "stiffness", m.stiffness, ctx);
+  m.exponent = OptNumberField(L, index, "exponent", m.exponent, ctx);
+  m.dissipation = OptNumberField(L, index, "dissipation", m.dissipation, ctx);
+  m.friction = OptNumberField(L, index, "friction", m.friction, ctx);
+  m.Validate(ctx);
+  return m;
+}
+
+contact::Shape ReadShape(lua_State* L, int index, const std::string& where) {
+  index = lua_absindex(L, index);
+  contact::Shape shape;
+  int shapes = 0;
+  if (HasField(L, index, "box")) {
+    const Eigen::Vector3d v = OptVectorField(L, index, "box", 3, Eigen::Vector3d::Zero(), where);
+    shape = contact::Shape::Box(v.x(), v.y(), v.z());
+    ++shapes;
+  }
+  if (HasField(L, index, "sphere")) {
+    shape = contact::Shape::Sphere(OptNumberField(L, index, "sphere", 0, where));
+    ++shapes;
+  }
+  if (HasField(L, index, "cylinder")) {
+    const Eigen::VectorXd v = OptVectorField(L, index, "cylinder", 2, Eigen::Vector2d::Zero(), where);
+    shape = contact::Shape::Cylinder(v(0), v(1));
+    ++shapes;
+  }
+  if (HasField(L, index, "capsule")) {
+    const Eigen::VectorXd v = OptVectorField(L, index, "capsule", 2, Eigen::Vector2d::Zero(), where);
+    shape = contact::Shape::Capsule(v(0), v(1));
+    ++shapes;
+  }
+  if (OptBoolField(L, index, "plane", false, where)) {
+    shape = contact::Shape::Plane();
+    ++shapes;
+  }
+  if (HasField(L, index, "mesh")) {
+    const std::string path = ResolvePath(L, OptStringField(L, index, "mesh", "", where));
+    // Checked here so the error names the script line that gave the file.
+    if (!std::filesystem::exists(path)) throw Error("mesh file '" + path + "' not found");
+    shape = contact::Shape::Mesh(path);
+    ++shapes;
+  }
+  if (shapes != 1)
+    throw Error(where + ": give exactly one of box, sphere, cylinder, capsule, plane, mesh");
+  return shape;
+}
+
+// One environment part table (see README: sim:environment).
+contact::EnvironmentPart ReadPart(lua_State* L, int index, const std::string& ctx) {
+  index = lua_absindex(L, index);
+  if (!lua_istable(L, index)) throw Error(ctx + ": each part must be a table");
+  CheckKeys(L, index,
+            {"name", "box", "sphere", "cylinder", "capsule", "plane", "mesh", "pose", "material"},
+            ctx);
+  contact::EnvironmentPart part;
+  part.name = OptStringField(L, index, "name", "", ctx);
+  if (part.name.empty()) throw Error(ctx + ": a part needs a name");
+  const std::string where = ctx + " part '" + part.name + "'";
+  part.shape = ReadShape(L, index, where);
+  if (lua_getfield(L, index, "pose") == LUA_TTABLE) part.X_WP = ReadPose(L, -1, where + " pose");
+  lua_pop(L, 1);
+  if (lua_getfield(L, index, "material") == LUA_TTABLE)
+    part.material = ReadMaterial(L, -1, where + " material");
+  lua_pop(L, 1);
+  return part;
+}
+
+
+scene::BodyPartDatabase LoadBodyPartDatabase(lua_State* L, const std::string& path) {
+  if (!std::ifstream(path)) throw Error("body-part database '" + path + "' not found");
+  if (luaL_loadfile(L, path.c_str()) != LUA_OK) {
+    const std::string message = RestoreChunkName(lua_tostring(L, -1), path);
+    lua_pop(L, 1);
+    throw Error(message);
+  }
+  ProtectedCall(L, 0, 1);
+  const int t = lua_gettop(L);
+  if (!lua_istable(L, t)) throw Error(path + ": must return a table {regions, items}");
+  CheckKeys(L, t, {"regions", "items", "source"}, path);
+  std::vector<scene::IsoRegion> regions;
+  std::vector<scene::BodyPartItem> items;
+  if (lua_getfield(L, t, "regions") != LUA_TTABLE) throw Error(path + ": 'regions' must be a list");
+  for (int i = 1; i <= static_cast<int>(lua_rawlen(L, -1)); ++i) {
+    lua_rawgeti(L, -1, i);
+    const std::string where = path + ": regions[" + std::to_string(i) + "]";
+    CheckKeys(L, -1, {"name", "F_qs", "k_eff", "m_eff", "source"}, where);
+    scene::IsoRegion r;
+    r.name = OptStringField(L, -1, "name", "", where);
+    r.F_qs = OptNumberField(L, -1, "F_qs", 0, where);
+    r.k_eff = OptNumberField(L, -1, "k_eff", 0, where);
+    r.m_eff = OptNumberField(L, -1, "m_eff", 0, where);
+    r.source = OptStringField(L, -1, "source", "", where);
+    regions.push_back(r);
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  if (lua_getfield(L, t, "items") != LUA_TTABLE) throw Error(path + ": 'items' must be a list");
+  for (int i = 1; i <= static_cast<int>(lua_rawlen(L, -1)); ++i) {
+    lua_rawgeti(L, -1, i);
+    const std::string where = path + ": items[" + std::to_string(i) + "]";
+    CheckKeys(L, -1,
+              {"name", "size_min", "size_max", "f_max", "region", "source", "box", "sphere",
+               "cylinder", "capsule", "mesh"},
+              where);
+    scene::BodyPartItem item;
+    item.name = OptStringField(L, -1, "name", "", where);
+    item.size_min = OptNumberField(L, -1, "size_min", 0, where);
+    item.size_max = OptNumberField(L, -1, "size_max", 0, where);
+    item.f_max = OptNumberField(L, -1, "f_max", 0, where);
+    item.region = OptStringField(L, -1, "region", "", where);
+    item.source = OptStringField(L, -1, "source", "", where);
+    item.shape = ReadShape(L, -1, where + " '" + item.name + "'");
+    items.push_back(item);
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 2);
+  return scene::BodyPartDatabase(path, regions, items);
+}
+
+}  // namespace clampsim::lua

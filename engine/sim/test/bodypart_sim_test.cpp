@@ -1,0 +1,183 @@
+// Body parts in the loop: a part clamped against a rigid wall deforms as ISO/TS 15066's
+// effective spring; zones resolve their items; bad scene input is named.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "control/joint_controllers.h"
+#include "robot/robot_description.h"
+#include "sim/simulation.h"
+
+namespace clampsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A 2 kg pusher plate (10 x 10 x 2 cm) on a slider along world x.
+std::string PusherUrdf() {
+  const fs::path path = fs::temp_directory_path() / "clampsim_pusher.urdf";
+  std::ofstream(path) << R"(<robot name="pusher">
+  <link name="base"/>
+  <link name="plate">
+    <inertial><mass value="2"/><inertia ixx="1e-2" iyy="1e-2" izz="1e-2" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><box size="0.02 0.1 0.1"/></geometry></collision>
+  </link>
+  <joint name="x" type="prismatic"><parent link="base"/><child link="plate"/><axis xyz="1 0 0"/>
+    <limit lower="-1" upper="1" effort="1000" velocity="10"/></joint>
+</robot>)";
+  return path.string();
+}
+
+scene::IsoRegion Hands() {
+  scene::IsoRegion r;
+  r.name = "hands_and_fingers";
+  r.F_qs = 140;
+  r.k_eff = 75e3;  // ISO/TS 15066 Annex A: 75 N/mm
+  r.m_eff = 0.6;
+  return r;
+}
+
+scene::BodyPartDatabase Database() {
+  scene::BodyPartItem hand;
+  hand.name = "m_hand";
+  hand.size_min = 0.013;
+  hand.size_max = 0.117;
+  hand.f_max = 140;
+  hand.region = "hands_and_fingers";
+  hand.shape = contact::Shape::Box(0.03, 0.085, 0.11);  // 3 cm thick along x
+  scene::BodyPartItem head = hand;
+  head.name = "m_head";
+  head.size_min = 0.142;
+  head.size_max = 0.251;
+  head.f_max = 65;
+  return scene::BodyPartDatabase("test", {Hands()}, {hand, head});
+}
+
+// Tests that a hand clamped by a slow push against a rigid wall settles at
+// F = k_eff * compression within 1%, and that the force on the wall equals the push.
+TEST(BodyPartSimTest, ClampedHandDeformsAsEffectiveSpring) {
+  SimulationOptions options;
+  options.duration = 3;
+  options.gravity_W.setZero();
+  Simulation sim(options);
+  robot::RobotOptions rigid;
+  rigid.joints = robot::JointMode::kRigid;
+  rigid.joint_limits = false;
+  robot::DriveParams drive;
+  drive.joints.assign(1, robot::JointDriveParams{});
+  drive.tau_rate_max = 0;
+  sim.AddRobot(robot::LoadUrdf(PusherUrdf()), drive, rigid);
+  contact::ContactOptions covers;
+  covers.robot_material.stiffness = 1e12;  // rigid plate and wall: the hand alone deforms
+  sim.SetContactOptions(covers);
+  contact::EnvironmentPart wall;
+  wall.name = "wall";
+  wall.shape = contact::Shape::Box(0.1, 1, 1);
+  wall.X_WP.translation() << 0.25, 0, 0;  // face at x = 0.2
+  wall.material.stiffness = 1e12;
+  sim.AddEnvironmentPart(wall);
+  BodyPartSpec hand;
+  hand.name = "hand";
+  const scene::BodyPartDatabase db = Database();
+  hand.item = db.item("m_hand");
+  hand.region = db.region("hands_and_fingers");
+  hand.X_WP.translation() << 0.2 - 0.015 - 1e-4, 0, 0;  // resting just off the wall
+  sim.AddBodyPart(hand);
+  // The plate starts 5 cm from the hand and is pushed by a force that ramps to 60 N: slow
+  // enough to be quasi-static.
+  sim.SetConfiguration(Eigen::VectorXd::Constant(1, 0.2 - 0.03 - 0.06), Eigen::VectorXd::Zero(1),
+                       false);
+  sim.SetController(std::make_unique<control::FunctionController>(
+      "push", [](const control::JointSensors& s) {
+        return Eigen::VectorXd::Constant(1, std::min(60.0, 40.0 * s.t) - 20.0 * s.qdot(0));
+      }));
+  sim.Run();
+  double f_plate = 0, f_wall = 0, compression = 0.03;
+  for (const contact::PairReport& r : sim.Contacts()) {
+    if (r.link == "plate" && r.part == "hand") f_plate = r.normal_force;
+    if (r.link == "hand" && r.part == "wall") f_wall = r.normal_force;
+  }
+  // The hand's compression: its thickness minus the gap between plate face and wall face.
+  const double plate_face = sim.q()(0) + 0.01;
+  compression -= 0.2 - plate_face;
+  std::printf("F = %.3f N at compression %.4f mm: F / (k_eff x) = %.5f\n", f_wall,
+              compression * 1e3, f_wall / (75e3 * compression));
+  EXPECT_NEAR(f_plate / 60, 1.0, 0.01);
+  EXPECT_NEAR(f_wall / f_plate, 1.0, 0.01);
+  EXPECT_NEAR(f_wall / (75e3 * compression), 1.0, 0.01);
+}
+
+// Tests that a body part placed deeper into the environment than the tolerance is an error.
+TEST(BodyPartSimTest, OverlapAtStartIsAnError) {
+  Simulation sim(SimulationOptions{});
+  robot::DriveParams drive;
+  drive.joints.assign(1, robot::JointDriveParams{});
+  robot::RobotOptions rigid;
+  rigid.joints = robot::JointMode::kRigid;
+  sim.AddRobot(robot::LoadUrdf(PusherUrdf()), drive, rigid);
+  contact::EnvironmentPart wall;
+  wall.name = "wall";
+  wall.shape = contact::Shape::Box(0.1, 1, 1);
+  wall.X_WP.translation() << 0.25, 0, 0;
+  sim.AddEnvironmentPart(wall);
+  BodyPartSpec hand;
+  hand.name = "hand";
+  const scene::BodyPartDatabase db = Database();
+  hand.item = db.item("m_hand");
+  hand.region = db.region("hands_and_fingers");
+  hand.X_WP.translation() << 0.2 - 0.015 + 0.005, 0, 0;  // 5 mm into the wall
+  sim.AddBodyPart(hand);
+  try {
+    sim.Step(1);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "body part 'hand' overlaps 'wall' by 5 mm at the start (tolerance 1 mm): move it out");
+  }
+}
+
+// Tests zone resolution: smallest size_min, largest size_max and smallest f_max of the items,
+// over stacked zones at a point; a zone without items and an unknown item are errors.
+TEST(BodyPartSimTest, ZonesResolveTheirItems) {
+  Simulation sim(SimulationOptions{});
+  const scene::BodyPartDatabase db = Database();
+  scene::Zone low;
+  low.name = "low";
+  low.size << 1, 1, 1;
+  low.items = {"m_hand"};
+  scene::Zone high = low;
+  high.name = "high";
+  high.X_WZ.translation() << 0, 0, 0.8;
+  high.items = {"m_head"};
+  sim.AddZone(low, db);
+  sim.AddZone(high, db);
+  std::vector<std::string> names;
+  const scene::ZoneLimits both = sim.ZoneLimitsAt(Eigen::Vector3d(0, 0, 0.4), &names);
+  EXPECT_EQ(names, (std::vector<std::string>{"low", "high"}));
+  EXPECT_DOUBLE_EQ(both.size_min, 0.013);
+  EXPECT_DOUBLE_EQ(both.size_max, 0.251);
+  EXPECT_DOUBLE_EQ(both.f_max, 65);
+  EXPECT_DOUBLE_EQ(sim.ZoneLimitsAt(Eigen::Vector3d(0, 0, -0.2)).f_max, 140);
+  EXPECT_DOUBLE_EQ(sim.ZoneLimitsAt(Eigen::Vector3d(3, 0, 0)).f_max, 0);
+  scene::Zone empty = low;
+  empty.name = "empty";
+  empty.items.clear();
+  try {
+    sim.AddZone(empty, db);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "zone 'empty' holds no body-part items");
+  }
+  try {
+    db.item("m_tail");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "unknown body-part item 'm_tail' (known: m_hand, m_head)");
+  }
+}
+
+}  // namespace
+}  // namespace clampsim::sim
