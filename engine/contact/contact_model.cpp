@@ -186,6 +186,19 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
     im.Add(b.shape, kBodyPartGroup, b.name, SimTK::MobilizedBodyIndex(b.body),
            robot::internal::ToTransform(b.X_BG), b.material);
   }
+  for (const auto& [first, second] : options.excluded_pairs) {
+    int matched = 0;
+    for (size_t a = 0; a < im.geoms.size(); ++a) {
+      for (size_t b = 0; b < im.geoms.size(); ++b) {
+        if (im.geoms[a].name == first && im.geoms[b].name == second) {
+          im.world.ExcludePair(static_cast<int>(a), static_cast<int>(b));
+          ++matched;
+        }
+      }
+    }
+    if (matched == 0)
+      throw Error("contact: excluded pair ('" + first + "', '" + second + "') names no bodies");
+  }
   SimTK::Force::Custom(*forces, new ContactForceElement(impl_));
 }
 

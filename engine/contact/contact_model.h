@@ -68,6 +68,8 @@ struct ContactOptions {
   // at about this speed instead of sticking; smaller values stick better but make the
   // friction force stiff (mu f_n / v_slip), so the integrator takes smaller steps.
   double v_slip = 1e-2;
+  // Pairs never checked, by name (a robot link, a body part or an environment part each).
+  std::vector<std::pair<std::string, std::string>> excluded_pairs;
 };
 
 class ContactModel {

@@ -114,7 +114,20 @@ int l_robot(lua_State* L) {
     if (lua_getfield(L, 3, "contact") == LUA_TTABLE) {
       contact::ContactOptions contact_options;
       contact_options.v_slip = OptNumberField(L, -1, "v_slip", contact_options.v_slip, ctx);
-      contact_options.robot_material = ReadMaterial(L, -1, ctx + " contact", {"v_slip"});
+      contact_options.robot_material =
+          ReadMaterial(L, -1, ctx + " contact", {"v_slip", "exclude"});
+      if (lua_getfield(L, -1, "exclude") == LUA_TTABLE) {
+        for (int i = 1; i <= static_cast<int>(lua_rawlen(L, -1)); ++i) {
+          lua_rawgeti(L, -1, i);
+          lua_rawgeti(L, -1, 1);
+          lua_rawgeti(L, -2, 2);
+          if (!lua_isstring(L, -1) || !lua_isstring(L, -2))
+            throw Error(ctx + " contact: exclude entries are {name, name} pairs");
+          contact_options.excluded_pairs.emplace_back(lua_tostring(L, -2), lua_tostring(L, -1));
+          lua_pop(L, 3);
+        }
+      }
+      lua_pop(L, 1);
       sim->SetContactOptions(contact_options);
     }
     lua_pop(L, 1);

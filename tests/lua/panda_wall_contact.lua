@@ -31,3 +31,20 @@ print(("first contact at t = %.2f s, peak %.0f N"):format(t_first or -1, peak))
 assert(t_first and t_first > 0.5, "contact comes after the move starts")
 assert(peak > 100 and peak < 2000, ("peak force %.1f N"):format(peak))
 assert(links.panda_link7, "the flange link touches the wall")
+
+-- The same reach with the flange and wrist links excluded from the wall: no force from them.
+local sim2 = clampsim.new{ duration = 2.5 }
+local panda2 = sim2:robot("robots/panda/panda.urdf", { contact = {
+  exclude = { { "panda_link7", "wall" }, { "panda_link6", "wall" }, { "panda_link5", "wall" } } } })
+sim2:environment("environments/wall.lua")
+panda2:set_q(home)
+local ctl2 = panda2:controller("joint_impedance", { q_d = home })
+sim2:at(0.2, function() ctl2:set_target(behind_wall, 2.0) end)
+local excluded_touch = false
+sim2:every(0.01, function(s)
+  for _, c in ipairs(s:contacts()) do
+    if c.link == "panda_link7" or c.link == "panda_link6" or c.link == "panda_link5" then excluded_touch = true end
+  end
+end)
+sim2:run()
+assert(not excluded_touch, "excluded pairs are never checked")
