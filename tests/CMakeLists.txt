@@ -26,7 +26,7 @@ add_test(NAME cli.missing_script_exits_nonzero
          "-DREGEX=script 'no_such_script.lua' not found" -P ${expect})
 add_test(NAME cli.unknown_benchmark_exits_nonzero
          COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};bench;nope" -DEXPECT_FAIL=ON
-         "-DREGEX=unknown benchmark 'nope' \\(known: sim\\)" -P ${expect})
+         "-DREGEX=unknown benchmark 'nope' \\(known: sim(, [a-z]+)*\\)" -P ${expect})
 add_test(NAME cli.bench_lists_benchmarks COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};bench"
          "-DREGEX=sim +real-time factor" -P ${expect})
 add_test(NAME cli.default_experiment
