@@ -1,2 +1,4 @@
-add_library(clampsim_control STATIC joint_controllers.cpp)
+add_library(clampsim_control STATIC joint_controllers.cpp ccic.cpp principal_direction.cpp
+            point_mass.cpp stability_monitor.cpp comparative_law.cpp)
 target_link_libraries(clampsim_control PUBLIC clampsim_robot)
+add_subdirectory(test)

@@ -1,0 +1,71 @@
+#include "control/ccic.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "common/error.h"
+
+namespace clampsim::control {
+namespace {
+
+std::string Str(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", v);
+  return buffer;
+}
+
+void CheckPositive(const Eigen::VectorXd& v, const char* name, const std::string& context) {
+  for (int i = 0; i < v.size(); ++i) {
+    if (!(v(i) > 0) || !std::isfinite(v(i))) {
+      throw Error(context + ": " + name + " must be positive definite (diagonal entries > 0), got " +
+                  name + "[" + std::to_string(i + 1) + "] = " + Str(v(i)));
+    }
+  }
+}
+
+}  // namespace
+
+void ValidateImpedance(const ImpedanceParams& p, const std::string& context) {
+  const long n = p.K.size();
+  if (n < 1 || n > 3) {
+    throw Error(context + ": K must have 1 to 3 entries, got " + std::to_string(n));
+  }
+  if (p.D.size() != n || p.Lambda_d.size() != n) {
+    throw Error(context + ": K, D and Lambda_d must have the same size (got " + std::to_string(n) +
+                ", " + std::to_string(p.D.size()) + ", " + std::to_string(p.Lambda_d.size()) + ")");
+  }
+  CheckPositive(p.K, "K", context);
+  CheckPositive(p.D, "D", context);
+  CheckPositive(p.Lambda_d, "Lambda_d", context);
+  if (!(p.f_max > 0) || !std::isfinite(p.f_max)) {
+    throw Error(context + ": f_max must be > 0 N, got " + Str(p.f_max));
+  }
+}
+
+double SaturationFactor(double v_d, double v_max) {
+  const double speed = std::abs(v_d);
+  return speed > v_max ? v_max / speed : 1.0;
+}
+
+Eigen::VectorXd CalcSaturatedSpringDamper(const ImpedanceParams& p, const Eigen::VectorXd& e_P,
+                                          const Eigen::VectorXd& v_P, double* nu) {
+  Eigen::VectorXd f_s_P = p.K.cwiseProduct(e_P) + p.D.cwiseProduct(v_P);
+  const double v_d = -p.K(0) / p.D(0) * e_P(0);
+  const double v_max = p.f_max / p.D(0);
+  const double factor = SaturationFactor(v_d, v_max);
+  f_s_P(0) = p.D(0) * (v_P(0) - factor * v_d);
+  if (nu) *nu = factor;
+  return f_s_P;
+}
+
+Eigen::VectorXd CalcCcicForce(const ImpedanceParams& p, const Eigen::MatrixXd& R_PW,
+                              const CartesianState& s, const Eigen::VectorXd& x_d_W, double* nu) {
+  const Eigen::VectorXd e_P = R_PW * (s.p_W - x_d_W);
+  const Eigen::VectorXd v_P = R_PW * s.v_W;
+  const Eigen::VectorXd f_s_P = CalcSaturatedSpringDamper(p, e_P, v_P, nu);
+  const Eigen::VectorXd a_P = (-f_s_P + R_PW * s.f_ext_W).cwiseQuotient(p.Lambda_d);
+  const Eigen::VectorXd f_tau_W = s.Lambda * (R_PW.transpose() * a_P);
+  return f_tau_W - s.f_ext_W;
+}
+
+}  // namespace clampsim::control

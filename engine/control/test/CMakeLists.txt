@@ -1,0 +1,6 @@
+clampsim_add_test(control_alignment_test SOURCES alignment_test.cpp LIBS clampsim_control)
+clampsim_add_test(control_point_mass_1d_test SOURCES point_mass_1d_test.cpp LIBS clampsim_control)
+clampsim_add_test(control_ccic_test SOURCES ccic_test.cpp LIBS clampsim_control)
+clampsim_add_test(control_point_mass_2d_test SOURCES point_mass_2d_test.cpp LIBS clampsim_control)
+clampsim_add_test(control_stability_test SOURCES stability_test.cpp LIBS clampsim_control)
+clampsim_add_test(control_comparative_law_test SOURCES comparative_law_test.cpp LIBS clampsim_control)
