@@ -11,6 +11,7 @@ endfunction()
 
 add_subdirectory(common)
 add_subdirectory(geometry)
+add_subdirectory(clamp)
 add_subdirectory(robot)
 add_subdirectory(contact)
 add_subdirectory(scene)

@@ -1,5 +1,5 @@
-add_executable(clampsim main.cpp bench.cpp)
-target_link_libraries(clampsim PRIVATE clampsim_lua clampsim_geometry CLI11::CLI11
+add_executable(clampsim main.cpp bench.cpp bench_obb.cpp)
+target_link_libraries(clampsim PRIVATE clampsim_lua clampsim_geometry clampsim_clamp CLI11::CLI11
                       nlohmann_json::nlohmann_json clampsim_simbody)
 target_compile_definitions(clampsim PRIVATE CLAMPSIM_VERSION="${PROJECT_VERSION}"
                            CLAMPSIM_DATA_DIR="${PROJECT_SOURCE_DIR}")

@@ -276,6 +276,10 @@ const Benchmark kBenchmarks[] = {
      "real-time factor of the Panda pressing a spring-mounted hand into the wall,\n"
      "        next to the same run without contact",
      BenchContact},
+    {"obb",
+     "ns per OBB pair of the SAT distance approximation (d~min + d~max) next to\n"
+     "        FCL's box-box distance, on the thesis' 10000 random pairs",
+     RunObbBenchmark},
 };
 
 int RunBenchmark(const std::string& name) {

@@ -7,4 +7,7 @@ namespace clampsim::cli {
 // with its headline figures as `key: value` lines. Returns the process exit code.
 int RunBenchmark(const std::string& name);
 
+// `clampsim bench obb` (bench_obb.cpp): SAT OBB distance vs FCL's box-box distance.
+int RunObbBenchmark();
+
 }  // namespace clampsim::cli
