@@ -14,7 +14,9 @@
 namespace clampsim::contact {
 namespace {
 
-constexpr int kMaxPointsPerPair = 32;
+// ODE stops at this many points and does not return the deepest first: a fine mesh pressed
+// into a plane has hundreds below it, and a small cap would report a shallow depth.
+constexpr int kMaxPointsPerPair = 1024;
 
 void InitOde() {
   // ODE's global state is initialised once per process and kept (dCloseODE at exit would race
@@ -222,13 +224,13 @@ std::vector<ContactPatch> CollisionWorld::Collide(int group_a, int group_b) cons
     int id1 = static_cast<int>(reinterpret_cast<intptr_t>(dGeomGetData(o1)));
     int id2 = static_cast<int>(reinterpret_cast<intptr_t>(dGeomGetData(o2)));
     if (c->impl->excluded.count({std::min(id1, id2), std::max(id1, id2)})) return;
-    dContactGeom points[kMaxPointsPerPair];
+    static thread_local std::vector<dContactGeom> points(kMaxPointsPerPair);
     // Order the pair as (group a, group b) so the normal points from b into a.
     if (c->impl->geoms[id1].group != c->group_a) {
       std::swap(o1, o2);
       std::swap(id1, id2);
     }
-    const int n = dCollide(o1, o2, kMaxPointsPerPair, points, sizeof(dContactGeom));
+    const int n = dCollide(o1, o2, kMaxPointsPerPair, points.data(), sizeof(dContactGeom));
     if (n <= 0) return;
     ContactPatch patch;
     patch.geom_a = id1;

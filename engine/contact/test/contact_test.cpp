@@ -1,6 +1,7 @@
 // The contact law against its closed forms and invariants, and ODE collision patches against
 // analytic geometry: sphere and box on a plane, mesh against primitive.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -148,7 +149,12 @@ TEST(CollisionWorldTest, MeshSphereMatchesPrimitive) {
                        path.string(), "sphere");
     CollisionWorld world;
     world.Add(Shape::Plane(), 1, Eigen::Isometry3d::Identity());
-    world.Add(Shape::Mesh(path.string()), 0, At(0, 0, r - depth));
+    // A generic orientation, so that no mesh vertex sits exactly at the lowest point.
+    Eigen::Isometry3d X = At(0, 0, r - depth);
+    X.linear() = (Eigen::AngleAxisd(0.37, Eigen::Vector3d::UnitX()) *
+                  Eigen::AngleAxisd(0.21, Eigen::Vector3d::UnitY()))
+                     .toRotationMatrix();
+    world.Add(Shape::Mesh(path.string()), 0, X);
     const std::vector<ContactPatch> patches = world.Collide(0, 1);
     EXPECT_EQ(patches.size(), 1u);
     Material m;
@@ -156,7 +162,9 @@ TEST(CollisionWorldTest, MeshSphereMatchesPrimitive) {
   };
   Material m;
   const double primitive = CalcNormalForce(m, depth, 0);
-  const double coarse = mesh_force(24), fine = mesh_force(48);
+  const double coarse = mesh_force(48), fine = mesh_force(96);
+  std::printf("mesh/primitive force: 48 segments %.4f, 96 segments %.4f\n", coarse / primitive,
+              fine / primitive);
   EXPECT_NEAR(coarse / primitive, 1.0, 0.05);
   EXPECT_NEAR(fine / primitive, 1.0, 0.05);
   EXPECT_NEAR(fine / coarse, 1.0, 0.05);
@@ -184,6 +192,16 @@ TEST(CollisionWorldTest, BadShapesAreNamed) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("/no/such/mesh.stl"), std::string::npos) << e.what();
+  }
+  // A mesh file with vertices but no faces.
+  const fs::path empty = fs::temp_directory_path() / "clampsim_no_faces.obj";
+  std::ofstream(empty) << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  try {
+    world.Add(Shape::Mesh(empty.string()), 0, Eigen::Isometry3d::Identity());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(empty.string()), std::string::npos) << e.what();
+    std::printf("no-face mesh: %s\n", e.what());
   }
   EXPECT_THROW(world.Add(Shape::Sphere(-1), 0, Eigen::Isometry3d::Identity()), Error);
   EXPECT_THROW(world.Add(Shape::Box(0.1, 0, 0.1), 0, Eigen::Isometry3d::Identity()), Error);
