@@ -10,6 +10,7 @@
 #include "control/joint_controllers.h"
 #include "robot/robot_description.h"
 #include "sim/simulation.h"
+#include "sim/test/panda_test_support.h"
 
 namespace clampsim::sim {
 namespace {
@@ -18,8 +19,7 @@ namespace fs = std::filesystem;
 
 // A 2 kg pusher plate (10 x 10 x 2 cm) on a slider along world x.
 std::string PusherUrdf() {
-  const fs::path path = fs::temp_directory_path() / "clampsim_pusher.urdf";
-  std::ofstream(path) << R"(<robot name="pusher">
+  return test::WriteTempFile("clampsim_pusher.urdf", R"(<robot name="pusher">
   <link name="base"/>
   <link name="plate">
     <inertial><mass value="2"/><inertia ixx="1e-2" iyy="1e-2" izz="1e-2" ixy="0" ixz="0" iyz="0"/></inertial>
@@ -27,8 +27,7 @@ std::string PusherUrdf() {
   </link>
   <joint name="x" type="prismatic"><parent link="base"/><child link="plate"/><axis xyz="1 0 0"/>
     <limit lower="-1" upper="1" effort="1000" velocity="10"/></joint>
-</robot>)";
-  return path.string();
+</robot>)");
 }
 
 scene::IsoRegion Hands() {

@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "robot/robot_description.h"
 #include "sim/simulation.h"
+#include "sim/test/panda_test_support.h"
 
 namespace clampsim::sim {
 namespace {
@@ -16,9 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string WriteUrdf(const std::string& name, const std::string& text) {
-  const fs::path path = fs::temp_directory_path() / name;
-  std::ofstream(path) << text;
-  return path.string();
+  return test::WriteTempFile(name, text);
 }
 
 // A 0.5 kg sphere of radius 5 cm on a vertical slider.

@@ -23,8 +23,8 @@ const std::string& kPanda = test::kPandaUrdf;
 Eigen::VectorXd Home() { return test::PandaHome(); }
 
 std::string WriteOneJointUrdf(double I_zz) {
-  const fs::path path = fs::temp_directory_path() / "clampsim_one_joint.urdf";
-  std::ofstream(path) << R"(<robot name="one">
+  std::ostringstream urdf;
+  urdf << R"(<robot name="one">
   <link name="base"/>
   <link name="arm">
     <inertial><origin xyz="0 0 0"/><mass value="1"/>
@@ -34,7 +34,7 @@ std::string WriteOneJointUrdf(double I_zz) {
   <joint name="j" type="continuous"><parent link="base"/><child link="arm"/>
     <axis xyz="0 0 1"/></joint>
 </robot>)";
-  return path.string();
+  return test::WriteTempFile("clampsim_one_joint.urdf", urdf.str());
 }
 
 // Tests that with motor torque, gravity, damping and friction off the total energy (link and

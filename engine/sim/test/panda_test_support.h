@@ -1,7 +1,10 @@
 #pragma once
 // Shared by the sim tests: the Panda's URDF, home pose and drive parameters built in code, so
-// that tests choose torque-loop gains and damping independently of robots/panda/flexible.lua.
+// that tests choose torque-loop gains and damping independently of robots/panda/flexible.lua;
+// and a helper that writes test files.
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <Eigen/Core>
@@ -10,6 +13,13 @@
 #include "robot/robot_description.h"
 
 namespace clampsim::sim::test {
+
+// Writes a file (a test URDF, say) into the temp folder and returns its path.
+inline std::string WriteTempFile(const std::string& name, const std::string& text) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
 
 inline const std::string kPandaUrdf =
     std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/panda.urdf";
