@@ -28,5 +28,17 @@ sim:every(0.01, function(s)
   end
 end)
 
+-- --set figures=true: the README's figures, a snapshot mid-move with the target as a ghost
+-- robot and a plot of the tracking error (needs gnuplot-nox). The log is the same either way.
+local figures = clampsim.param("figures", false)
+if figures then
+  sim:snapshot{ at = 3.0, file = "snapshot_t3.png", width = 640, height = 480,
+                camera = "iso", overlays = { "target", "label" } }
+end
+
 sim:run()
 sim:record("hold_error_max_rad", worst_hold_error)
+if figures then
+  sim:plot{ file = "tracking_error.png", y = { "e.1", "e.2", "e.4", "e.6" }, ylabel = "e = q_d - q (rad)",
+            title = "joint tracking error, default experiment", width = 640, height = 360 }
+end

@@ -37,3 +37,16 @@ add_test(NAME cli.same_seed_same_log
          -DOUT=${TEST_OUT}/determinism -DWORKDIR=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/same_output.cmake)
 set_tests_properties(cli.default_experiment cli.same_seed_same_log PROPERTIES LABELS regression)
+# Snapshots and plots from the CLI (engine/render).
+add_test(NAME cli.render_scene
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};render;scripts/hand_wall_press.lua;--out;${TEST_OUT}/render_scene.png;--camera;side;--width;320;--height;240;--overlays;zones,contacts"
+         "-DREGEX=wrote .*render_scene.png" -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${expect})
+add_test(NAME cli.render_unknown_overlay_exits_nonzero
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};render;scripts/hand_wall_press.lua;--out;${TEST_OUT}/bad_overlay.png;--overlays;obb"
+         -DEXPECT_FAIL=ON "-DREGEX=unknown overlay 'obb'" -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${expect})
+add_test(NAME cli.plot_csv
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};plot;tests/cli/plot_input.csv;--x;t;--y;f;--hlines;50;--out;${TEST_OUT}/plot_csv.png"
+         "-DREGEX=wrote .*plot_csv.png" -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${expect})
+add_test(NAME cli.bench_render
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};bench;render" "-DREGEX=render_ms_800x600: [0-9.]+"
+         -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${expect})

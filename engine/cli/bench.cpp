@@ -17,6 +17,8 @@
 #include "common/error.h"
 #include "lua/drive_params_file.h"
 #include "lua/script.h"
+#include "render/renderer.h"
+#include "render/scene_view.h"
 #include "robot/robot.h"
 #include "robot/robot_description.h"
 
@@ -260,6 +262,34 @@ int BenchContact() {
   return 0;
 }
 
+// Wall time of one 800x600 snapshot (scene view, OSMesa render with 2x2 supersampling, PNG
+// file) of the full contact scene: Panda, wall and hand, set up by hand_wall_press.lua.
+int BenchRender() {
+  const fs::path tmp = fs::temp_directory_path() / ("clampsim-bench-render-" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  std::vector<double> ms;
+  lua::ScriptOptions options;
+  options.path = DataPath("scripts/hand_wall_press.lua");
+  options.out_dir = (tmp / "out").string();
+  options.render.on_setup = [&](sim::Simulation& sim) {
+    const std::string png = (tmp / "frame.png").string();
+    for (int r = 0; r < 7; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const render::SceneView view =
+          render::BuildSceneView(sim, render::Overlays::FromNames({"zones", "contacts"}));
+      render::WritePng(render::Render(view, render::NamedCamera("iso", view), 800, 600), png);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+  };
+  lua::RunScript(options);
+  fs::remove_all(tmp);
+  std::printf("benchmark render: scripts/hand_wall_press.lua set-up (Panda, wall, hand), iso\n");
+  std::printf("camera, zones and contacts overlays, 800x600 px rendered at 1600x1200 and\n");
+  std::printf("box-filtered, PNG written; OSMesa (llvmpipe); median of %zu renders\n\n", ms.size());
+  std::printf("render_ms_800x600: %.1f\n", Median(ms));
+  return 0;
+}
+
 struct Benchmark {
   const char* name;
   const char* description;
@@ -280,6 +310,13 @@ const Benchmark kBenchmarks[] = {
      "ns per OBB pair of the SAT distance approximation (d~min + d~max) next to\n"
      "        FCL's box-box distance, on the thesis' 10000 random pairs",
      RunObbBenchmark},
+    {"obbtree",
+     "s per OBB-tree build (2 mm / 8 mm sampling, depth 9) of the Panda links and\n"
+     "        environment parts, and ms to load all of them from the disk cache",
+     RunObbTreeBenchmark},
+    {"render",
+     "ms per 800x600 snapshot (OSMesa, anti-aliased, PNG) of the Panda, wall and hand",
+     BenchRender},
 };
 
 int RunBenchmark(const std::string& name) {

@@ -10,4 +10,7 @@ int RunBenchmark(const std::string& name);
 // `clampsim bench obb` (bench_obb.cpp): SAT OBB distance vs FCL's box-box distance.
 int RunObbBenchmark();
 
+// `clampsim bench obbtree` (bench_obbtree.cpp): OBB-tree build from scratch and cache load.
+int RunObbTreeBenchmark();
+
 }  // namespace clampsim::cli

@@ -2,9 +2,13 @@
 // batch evaluator behind scripts/thesis/obb_distance.lua (timing inside Lua would time Lua).
 #include <cmath>
 
+#include "clamp/mesh_simplification.h"
 #include "clamp/obb.h"
 #include "clamp/obb_distance.h"
 #include "clamp/obb_evaluation.h"
+#include "clamp/obb_tree.h"
+#include "clamp/obb_tree_cache.h"
+#include "geometry/mesh.h"
 #include "lua/bindings.h"
 #include "lua/lua_util.h"
 
@@ -183,6 +187,155 @@ int l_obb_random_pairs(lua_State* L) {
   });
 }
 
+int IntegerField(lua_State* L, int table, const char* key, double fallback, double lo, double hi,
+                 const std::string& ctx) {
+  const double v = OptNumberField(L, table, key, fallback, ctx);
+  if (!(v >= lo && v <= hi) || v != std::floor(v))
+    throw Error(ctx + ": field '" + key + "' must be an integer in [" + FormatNumber(lo) + ", " +
+                FormatNumber(hi) + "] (got " + FormatNumber(v) + ")");
+  return static_cast<int>(v);
+}
+
+// The mesh of obb_tree's table: a file (`mesh`), or a primitive as in environment parts (`box`,
+// `sphere`, `cylinder`, `capsule`, centred, along z), meshed finely enough for 2 mm sampling.
+geometry::TriangleMesh MeshFromSpec(lua_State* L, const std::string& ctx, std::string* name) {
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  if (HasField(L, 1, "mesh")) {
+    *name = OptStringField(L, 1, "mesh", "", ctx);
+    return geometry::LoadMesh(ResolvePath(L, *name));
+  }
+  if (HasField(L, 1, "box")) {
+    const Eigen::Vector3d half = 0.5 * OptVectorField(L, 1, "box", 3, Eigen::Vector3d::Zero(), ctx);
+    if (!(half.minCoeff() > 0.0)) throw Error(ctx + ": field 'box' needs sides > 0 m");
+    *name = "box";
+    geometry::TriangleMesh box;
+    for (int k = 0; k < 8; ++k)
+      box.vertices.emplace_back((k & 1 ? 1 : -1) * half.x(), (k & 2 ? 1 : -1) * half.y(),
+                                (k & 4 ? 1 : -1) * half.z());
+    const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                             {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (const auto& f : faces) {
+      box.triangles.emplace_back(f[0], f[1], f[2]);
+      box.triangles.emplace_back(f[0], f[2], f[3]);
+    }
+    return box;
+  }
+  if (HasField(L, 1, "sphere")) {
+    const double r = OptNumberField(L, 1, "sphere", 0.0, ctx);
+    if (!(r > 0.0)) throw Error(ctx + ": field 'sphere' needs a radius > 0 m");
+    *name = "sphere";
+    return geometry::MakeCapsule(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), r, 48, 12);
+  }
+  for (const char* key : {"cylinder", "capsule"}) {
+    if (!HasField(L, 1, key)) continue;
+    const Eigen::Vector2d rl = OptVectorField(L, 1, key, 2, Eigen::Vector2d::Zero(), ctx);
+    if (!(rl.minCoeff() > 0.0)) throw Error(ctx + ": field '" + key + "' needs {r, length} > 0");
+    *name = key;
+    const Eigen::Vector3d p0 = -0.5 * rl[1] * z, p1 = 0.5 * rl[1] * z;
+    return std::string(key) == "capsule" ? geometry::MakeCapsule(p0, p1, rl[0], 48, 12)
+                                         : geometry::MakeRoundedCylinder(p0, p1, rl[0], 0.0, 48, 1);
+  }
+  throw Error(ctx + ": field 'mesh' (a mesh file) or a primitive (box, sphere, cylinder, "
+                    "capsule) is required");
+}
+
+// clampsim.obb_tree{mesh, depth, r_fine, r_coarse, importance, normal_gain, location_only,
+// codebook_size, iterations, seed, cache, hausdorff}: builds (or loads) a mesh's OBB tree and
+// returns its inspection figures (thesis Sec. 2.2.3, Figs. 3.18-3.19).
+int l_obb_tree(lua_State* L) {
+  return Guard(L, [L] {
+    const std::string ctx = "clampsim.obb_tree";
+    luaL_checktype(L, 1, LUA_TTABLE);
+    CheckKeys(L, 1,
+              {"mesh", "box", "sphere", "cylinder", "capsule", "depth", "r_fine", "r_coarse",
+               "importance", "normal_gain",
+               "location_only", "codebook_size", "iterations", "seed", "cache", "hausdorff"},
+              ctx);
+    std::string file;
+    const geometry::TriangleMesh mesh = MeshFromSpec(L, ctx, &file);
+    clamp::ObbTreeParams p;
+    p.depth = IntegerField(L, 1, "depth", p.depth, 1, 32, ctx);
+    p.r_fine = OptNumberField(L, 1, "r_fine", p.r_fine, ctx);
+    p.r_coarse = OptNumberField(L, 1, "r_coarse", p.r_coarse, ctx);
+    p.importance = OptNumberField(L, 1, "importance", p.importance, ctx);
+    p.normal_gain = OptNumberField(L, 1, "normal_gain", p.normal_gain, ctx);
+    if (OptBoolField(L, 1, "location_only", false, ctx)) p.importance = 0.0;
+    p.codebook_size =
+        IntegerField(L, 1, "codebook_size", p.codebook_size, 1, clamp::kMaxCodes, ctx);
+    p.kmeans_iterations = IntegerField(L, 1, "iterations", p.kmeans_iterations, 1, 1000, ctx);
+    p.seed = static_cast<std::uint64_t>(IntegerField(L, 1, "seed", 1, 0, 2147483647, ctx));
+    // cache = true (default: $CLAMPSIM_CACHE_DIR or .cache/clampsim/obbtrees), false, or a folder.
+    std::string cache_dir = clamp::DefaultObbTreeCacheDir();
+    lua_getfield(L, 1, "cache");
+    if (lua_isboolean(L, -1)) {
+      if (!lua_toboolean(L, -1)) cache_dir.clear();
+    } else if (lua_type(L, -1) == LUA_TSTRING) {
+      cache_dir = lua_tostring(L, -1);
+    } else if (!lua_isnil(L, -1)) {
+      throw Error(ctx + ": field 'cache' must be true, false or a folder");
+    }
+    lua_pop(L, 1);
+    const bool hausdorff = OptBoolField(L, 1, "hausdorff", false, ctx);
+
+    clamp::ObbTreeCacheInfo info;
+    const clamp::ObbTree tree = clamp::LoadOrBuildObbTree(mesh, p, file, cache_dir, &info);
+    const clamp::ObbTreeStats stats = clamp::CalcObbTreeStats(tree);
+    lua_newtable(L);
+    lua_createtable(L, tree.depth(), 0);
+    for (int i = 0; i < tree.depth(); ++i) {
+      lua_createtable(L, 0, 2);
+      lua_pushinteger(L, stats.nodes_per_level[i]);
+      lua_setfield(L, -2, "nodes");
+      SetNumber(L, "branching_mean", i + 1 < tree.depth() ? stats.branching_mean[i] : 0.0);
+      lua_rawseti(L, -2, i + 1);
+    }
+    lua_setfield(L, -2, "levels");
+    lua_pushinteger(L, tree.depth());
+    lua_setfield(L, -2, "depth");
+    lua_pushinteger(L, stats.samples);
+    lua_setfield(L, -2, "samples");
+    lua_newtable(L);
+    lua_pushinteger(L, stats.leaf_points_min);
+    lua_setfield(L, -2, "min");
+    SetNumber(L, "mean", stats.leaf_points_mean);
+    lua_pushinteger(L, stats.leaf_points_max);
+    lua_setfield(L, -2, "max");
+    lua_setfield(L, -2, "leaf_points");
+    lua_newtable(L);
+    SetNumber(L, "mean", stats.error_mean);
+    SetNumber(L, "max", stats.error_max);
+    lua_setfield(L, -2, "error");
+    SetNumber(L, "build_ms", 1e3 * info.build_s);
+    lua_pushboolean(L, info.status == "loaded");
+    lua_setfield(L, -2, "cached");
+    lua_pushstring(L, info.status.c_str());
+    lua_setfield(L, -2, "cache_status");
+    lua_pushstring(L, info.path.c_str());
+    lua_setfield(L, -2, "cache_file");
+    lua_pushstring(L, info.reason.c_str());
+    lua_setfield(L, -2, "cache_reason");
+    if (hausdorff) {
+      // The FCL-ready alternative: a 1000-face simplification, compared on the same samples.
+      const geometry::TriangleMesh simple = clamp::SimplifyMesh(mesh, 1000);
+      const std::vector<clamp::SurfaceSample> simple_points =
+          clamp::SamplePoissonDisc(simple, p.r_fine, p.seed, file + " (simplified)");
+      const clamp::HausdorffEstimate h =
+          clamp::EstimateHausdorff(mesh, tree.samples, simple, simple_points);
+      lua_newtable(L);
+      lua_pushinteger(L, static_cast<lua_Integer>(simple.triangles.size()));
+      lua_setfield(L, -2, "faces");
+      lua_pushinteger(L, static_cast<lua_Integer>(mesh.triangles.size()));
+      lua_setfield(L, -2, "mesh_faces");
+      SetNumber(L, "mean", h.a_to_b_mean);
+      SetNumber(L, "max", h.max());
+      SetNumber(L, "mesh_to_simplified_max", h.a_to_b_max);
+      SetNumber(L, "simplified_to_mesh_max", h.b_to_a_max);
+      lua_setfield(L, -2, "hausdorff");
+    }
+    return 1;
+  });
+}
+
 }  // namespace
 
 void RegisterClamp(lua_State* L) {
@@ -190,6 +343,7 @@ void RegisterClamp(lua_State* L) {
                                        {"obb_distance_exact", l_obb_distance_exact},
                                        {"obb_overlap", l_obb_overlap},
                                        {"obb_random_pairs", l_obb_random_pairs},
+                                       {"obb_tree", l_obb_tree},
                                        {nullptr, nullptr}};
   luaL_setfuncs(L, functions, 0);
 }

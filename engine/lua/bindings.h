@@ -9,6 +9,7 @@
 
 #include <lua.hpp>
 
+#include "lua/render_request.h"
 #include "sim/simulation.h"
 
 namespace clampsim::lua {
@@ -23,6 +24,7 @@ struct ScriptContext {
   std::set<std::string> used_sets;
   std::map<std::string, std::string> parameters;  // every parameter the script read
   bool progress = false;
+  RenderRequest render;  // `clampsim render`: sim:run() renders instead (bind_render.cpp)
   std::vector<SimPtr> sims;
 };
 
@@ -44,6 +46,7 @@ void PushRobot(lua_State* L, const SimPtr& sim);
 void RegisterSim(lua_State* L);      // bind_sim.cpp: clampsim.new and the Simulation type
 void RegisterRobot(lua_State* L);    // bind_robot.cpp: Robot and Controller types
 void RegisterScene(lua_State* L);    // bind_scene.cpp: body parts and zones (after RegisterSim)
+void RegisterRender(lua_State* L);   // bind_render.cpp: sim:snapshot, sim:plot (after RegisterSim)
 void RegisterClamp(lua_State* L);    // bind_clamp.cpp: OBB geometry (clampsim.obb_distance ...)
 void RegisterControl(lua_State* L);  // bind_control.cpp: plant-independent control laws
 int OpenModule(lua_State* L);        // module.cpp: pushes the clampsim table

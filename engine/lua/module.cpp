@@ -83,6 +83,7 @@ int OpenModule(lua_State* L) {
   RegisterSim(L);
   RegisterRobot(L);
   RegisterScene(L);
+  RegisterRender(L);
   RegisterClamp(L);
   RegisterControl(L);
   lua_pushcfunction(L, l_param);

@@ -15,6 +15,7 @@ ScriptOutcome RunScript(const ScriptOptions& options) {
   context.out_override = options.out_dir;
   context.sets = options.sets;
   context.progress = options.progress;
+  context.render = options.render;
 
   std::string failure;
   {

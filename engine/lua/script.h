@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "lua/render_request.h"
+
 namespace clampsim::lua {
 
 struct ScriptOptions {
@@ -12,6 +14,7 @@ struct ScriptOptions {
   std::string out_dir;                      // overrides clampsim.new{out = ...} when set
   std::map<std::string, std::string> sets;  // --set name=value
   bool progress = false;                    // progress line on stderr
+  RenderRequest render;                     // set: sim:run() renders the set-up instead
 };
 
 struct ScriptOutcome {

@@ -1,0 +1,253 @@
+#include "render/renderer.h"
+
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "common/error.h"
+#include "render/label.h"
+
+namespace clampsim::render {
+namespace {
+
+constexpr int kSupersample = 2;  // rendered at 2x per axis, then box-filtered
+
+void Bounds(const SceneView& view, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
+  *lo = Eigen::Vector3d::Constant(1e30);
+  *hi = Eigen::Vector3d::Constant(-1e30);
+  for (const DrawItem& it : view.items) {
+    if (it.unbounded || it.on_top || it.rgba(3) < 1) continue;
+    for (const Eigen::Vector3d& v : it.mesh->vertices) {
+      const Eigen::Vector3d p = it.X_WM * v;
+      *lo = lo->cwiseMin(p);
+      *hi = hi->cwiseMax(p);
+    }
+  }
+  if (lo->x() > hi->x()) {  // nothing bounded: a unit cube at the origin
+    *lo = Eigen::Vector3d::Constant(-0.5);
+    *hi = Eigen::Vector3d::Constant(0.5);
+  }
+}
+
+// Column-major 4x4 for glLoadMatrixd.
+void LoadMatrix(const Eigen::Matrix4d& m) { glLoadMatrixd(m.data()); }
+
+Eigen::Matrix4d LookAt(const Camera& c) {
+  const Eigen::Vector3d f = (c.target - c.eye).normalized();
+  const Eigen::Vector3d s = f.cross(c.up).normalized();
+  const Eigen::Vector3d u = s.cross(f);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.block<1, 3>(0, 0) = s.transpose();
+  m.block<1, 3>(1, 0) = u.transpose();
+  m.block<1, 3>(2, 0) = -f.transpose();
+  m(0, 3) = -s.dot(c.eye);
+  m(1, 3) = -u.dot(c.eye);
+  m(2, 3) = f.dot(c.eye);
+  return m;
+}
+
+// Flat-shaded triangle soup of one mesh: positions and face normals, in the mesh frame.
+struct Soup {
+  std::vector<float> xyz, normal;
+};
+
+Soup MakeSoup(const geometry::TriangleMesh& m) {
+  Soup s;
+  s.xyz.reserve(m.triangles.size() * 9);
+  s.normal.reserve(m.triangles.size() * 9);
+  for (const Eigen::Vector3i& t : m.triangles) {
+    const Eigen::Vector3d &a = m.vertices[t(0)], &b = m.vertices[t(1)], &c = m.vertices[t(2)];
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    const double len = n.norm();
+    n = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::UnitZ();
+    for (const Eigen::Vector3d* p : {&a, &b, &c}) {
+      for (int k = 0; k < 3; ++k) {
+        s.xyz.push_back(static_cast<float>((*p)(k)));
+        s.normal.push_back(static_cast<float>(n(k)));
+      }
+    }
+  }
+  return s;
+}
+
+void DrawItems(const SceneView& view, const std::vector<const DrawItem*>& items) {
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  for (const DrawItem* it : items) {
+    const Soup s = MakeSoup(*it->mesh);
+    glColor4d(it->rgba(0), it->rgba(1), it->rgba(2), it->rgba(3));
+    glPushMatrix();
+    const Eigen::Matrix4d X = it->X_WM.matrix();
+    glMultMatrixd(X.data());
+    glVertexPointer(3, GL_FLOAT, 0, s.xyz.data());
+    glNormalPointer(GL_FLOAT, 0, s.normal.data());
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(s.xyz.size() / 3));
+    glPopMatrix();
+  }
+  glDisableClientState(GL_NORMAL_ARRAY);
+  glDisableClientState(GL_VERTEX_ARRAY);
+  (void)view;
+}
+
+struct ContextDeleter {
+  void operator()(osmesa_context* c) const { OSMesaDestroyContext(c); }
+};
+
+}  // namespace
+
+void Camera::Validate() const {
+  if (!eye.allFinite() || !target.allFinite() || !up.allFinite())
+    throw Error("camera: eye, target and up must be finite");
+  const Eigen::Vector3d f = target - eye;
+  if (f.norm() < 1e-9) throw Error("camera: eye and target coincide");
+  if (up.norm() < 1e-12) throw Error("camera: up must not be zero");
+  if (f.normalized().cross(up.normalized()).norm() < 1e-6)
+    throw Error("camera: up is parallel to the view direction (target - eye)");
+  if (!(fov_deg > 1 && fov_deg < 170))
+    throw Error("camera: fov must lie in (1, 170) degrees, got " + std::to_string(fov_deg));
+}
+
+std::vector<std::string> CameraNames() { return {"front", "side", "top", "iso"}; }
+
+Camera NamedCamera(const std::string& name, const SceneView& view, double fov_deg) {
+  Eigen::Vector3d lo, hi;
+  Bounds(view, &lo, &hi);
+  const Eigen::Vector3d centre = (lo + hi) / 2;
+  const double radius = std::max(0.5 * (hi - lo).norm(), 0.05);
+  Camera c;
+  c.fov_deg = fov_deg;
+  c.target = centre;
+  Eigen::Vector3d dir;
+  if (name == "front") {
+    dir = Eigen::Vector3d::UnitX();
+  } else if (name == "side") {
+    dir = -Eigen::Vector3d::UnitY();
+  } else if (name == "top") {
+    dir = Eigen::Vector3d::UnitZ();
+    c.up = Eigen::Vector3d::UnitX();
+  } else if (name == "iso") {
+    dir = Eigen::Vector3d(-0.5, -1, 0.7).normalized();
+  } else {
+    std::string known;
+    for (const std::string& k : CameraNames()) known += (known.empty() ? "" : ", ") + k;
+    throw Error("camera: unknown camera '" + name + "' (known: " + known + ")");
+  }
+  // The bounding sphere fits the vertical field of view (the narrower one for landscape).
+  const double d = 1.05 * radius / std::sin(fov_deg * M_PI / 360);
+  c.eye = centre + d * dir;
+  return c;
+}
+
+Image Render(const SceneView& view, const Camera& camera, int width, int height) {
+  camera.Validate();
+  for (int s : {width, height})
+    if (s < kMinImageSize || s > kMaxImageSize)
+      throw Error("render: image size " + std::to_string(width) + "x" + std::to_string(height) +
+                  " px outside [" + std::to_string(kMinImageSize) + ", " +
+                  std::to_string(kMaxImageSize) + "]");
+  const int W = width * kSupersample, H = height * kSupersample;
+  std::unique_ptr<osmesa_context, ContextDeleter> ctx(
+      OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr));
+  if (!ctx) throw Error("render: OSMesa could not create a context");
+  std::vector<uint8_t> buffer(static_cast<size_t>(W) * H * 4);
+  if (!OSMesaMakeCurrent(ctx.get(), buffer.data(), GL_UNSIGNED_BYTE, W, H))
+    throw Error("render: OSMesa could not bind a " + std::to_string(W) + "x" +
+                std::to_string(H) + " buffer");
+
+  glViewport(0, 0, W, H);
+  glClearColor(0.93f, 0.94f, 0.96f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+
+  // Near and far planes from the scene's extent seen from the eye, so depth stays precise.
+  Eigen::Vector3d lo, hi;
+  Bounds(view, &lo, &hi);
+  const double reach = (camera.eye - (lo + hi) / 2).norm() + (hi - lo).norm();
+  const double z_far = std::max(4 * reach, 10.0), z_near = std::max(1e-3, z_far * 1e-4);
+  const double top = z_near * std::tan(camera.fov_deg * M_PI / 360);
+  const double right = top * W / H;
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glFrustum(-right, right, -top, top, z_near, z_far);
+  glMatrixMode(GL_MODELVIEW);
+  LoadMatrix(LookAt(camera));
+
+  // Lights fixed in the world (so a view's shading depends on the camera only through the
+  // eye): a key light from above, behind-right of a robot facing +x, and a weaker fill from the opposite side.
+  glEnable(GL_LIGHTING);
+  glEnable(GL_LIGHT0);
+  glEnable(GL_LIGHT1);
+  const GLfloat key_dir[] = {-0.4f, -0.6f, 1.0f, 0.0f}, fill_dir[] = {0.6f, 0.5f, 0.2f, 0.0f};
+  const GLfloat key[] = {0.75f, 0.75f, 0.72f, 1}, fill[] = {0.30f, 0.32f, 0.36f, 1};
+  const GLfloat ambient[] = {0.22f, 0.22f, 0.24f, 1}, spec[] = {0.25f, 0.25f, 0.25f, 1};
+  glLightfv(GL_LIGHT0, GL_POSITION, key_dir);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, key);
+  glLightfv(GL_LIGHT0, GL_SPECULAR, spec);
+  glLightfv(GL_LIGHT1, GL_POSITION, fill_dir);
+  glLightfv(GL_LIGHT1, GL_DIFFUSE, fill);
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+  // Two-sided: meshes with inconsistent winding still shade.
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  glEnable(GL_COLOR_MATERIAL);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  const GLfloat mat_spec[] = {0.3f, 0.3f, 0.3f, 1};
+  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, mat_spec);
+  glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 24);
+  glEnable(GL_NORMALIZE);
+
+  // Opaque solids, then translucent ones without depth writes, then overlays on top.
+  std::vector<const DrawItem*> opaque, translucent, on_top;
+  for (const DrawItem& it : view.items)
+    (it.on_top ? on_top : it.rgba(3) < 1 ? translucent : opaque).push_back(&it);
+  DrawItems(view, opaque);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  // Pushed back a little, so a ghost robot that coincides with the robot does not z-fight.
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0f, 4.0f);
+  DrawItems(view, translucent);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  DrawItems(view, on_top);
+  glFinish();
+
+  // Box filter down to the requested size; GL's rows run bottom-up.
+  Image img;
+  img.width = width;
+  img.height = height;
+  img.rgb.resize(static_cast<size_t>(width) * height * 3);
+  constexpr int n = kSupersample * kSupersample;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      for (int k = 0; k < 3; ++k) {
+        int sum = 0;
+        for (int dy = 0; dy < kSupersample; ++dy)
+          for (int dx = 0; dx < kSupersample; ++dx) {
+            const int sy = (height - 1 - y) * kSupersample + dy, sx = x * kSupersample + dx;
+            sum += buffer[(static_cast<size_t>(sy) * W + sx) * 4 + k];
+          }
+        img.rgb[(static_cast<size_t>(y) * width + x) * 3 + k] =
+            static_cast<uint8_t>((sum + n / 2) / n);
+      }
+    }
+  }
+  if (!view.label.empty()) {
+    const int scale = std::max(1, height / 240);  // 7 px glyphs up to 240 px high, then larger
+    DrawLabel(view.label, 2 * scale, 2 * scale, scale, &img);
+  }
+  return img;
+}
+
+}  // namespace clampsim::render
+
+// Mesa's OSMesa keeps a few hundred bytes per context after OSMesaDestroyContext (Mesa
+// 22.3); LeakSanitizer builds (-DCLAMPSIM_SANITIZE=ON) would otherwise fail every program that
+// renders. Only leaks allocated inside libOSMesa are ignored.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }

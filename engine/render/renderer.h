@@ -1,0 +1,44 @@
+#pragma once
+// Off-screen rendering of a SceneView through OSMesa (Mesa's software rasterizer: no X
+// server, no GPU) with fixed-function OpenGL: two directional lights, per-face normals,
+// 2x2 supersampling reduced by a box filter (anti-aliasing that stays deterministic), and a
+// fixed PNG encoding, so rendering the same view twice gives the same bytes.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "render/scene_view.h"
+
+namespace clampsim::render {
+
+struct Camera {
+  Eigen::Vector3d eye = Eigen::Vector3d(2, -2, 1.5);
+  Eigen::Vector3d target = Eigen::Vector3d(0, 0, 0.4);
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  double fov_deg = 35;  // vertical field of view
+  void Validate() const;  // throws clampsim::Error: eye == target, up along the view, bad fov
+};
+
+// Named cameras framing every bounded item of the view: "front" (from +x), "side" (from -y),
+// "top" (from +z, image up = +x), "iso" (from (-0.5, -1, 0.7): over the robot's right
+// shoulder, so a wall in front of the robot does not hide it).
+Camera NamedCamera(const std::string& name, const SceneView& view, double fov_deg = 35);
+std::vector<std::string> CameraNames();
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;  // row-major from the top row, 3 bytes a pixel
+};
+
+constexpr int kMinImageSize = 16;
+constexpr int kMaxImageSize = 4096;
+
+// Throws clampsim::Error for a bad camera or a size outside [16, 4096] px.
+Image Render(const SceneView& view, const Camera& camera, int width, int height);
+
+void WritePng(const Image& image, const std::string& path);  // throws naming the path
+Image ReadPng(const std::string& path);                        // RGB; throws naming the path
+
+}  // namespace clampsim::render

@@ -1,0 +1,211 @@
+#include "render/scene_view.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include "common/error.h"
+#include "sim/simulation.h"
+
+namespace clampsim::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+using geometry::TriangleMesh;
+using MeshPtr = std::shared_ptr<const TriangleMesh>;
+
+const Eigen::Vector4d kRobotColour(0.92, 0.92, 0.90, 1);
+const Eigen::Vector4d kGhostColour(0.20, 0.75, 0.30, 0.35);
+const Eigen::Vector4d kEnvironmentColour(0.72, 0.68, 0.60, 1);
+const Eigen::Vector4d kFloorColour(0.55, 0.57, 0.60, 1);
+const Eigen::Vector4d kBodyPartColour(0.93, 0.72, 0.58, 1);
+const Eigen::Vector4d kZoneColour(0.25, 0.45, 0.95, 0.22);
+const Eigen::Vector4d kContactColour(0.90, 0.10, 0.10, 1);
+
+TriangleMesh MakeBox(const Eigen::Vector3d& size) {
+  TriangleMesh m;
+  const Eigen::Vector3d h = size / 2;
+  for (int i = 0; i < 8; ++i)
+    m.vertices.emplace_back((i & 1 ? 1 : -1) * h.x(), (i & 2 ? 1 : -1) * h.y(),
+                            (i & 4 ? 1 : -1) * h.z());
+  // Counter-clockwise seen from outside.
+  const int f[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                       {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : f) {
+    m.triangles.emplace_back(q[0], q[1], q[2]);
+    m.triangles.emplace_back(q[0], q[2], q[3]);
+  }
+  return m;
+}
+
+MeshPtr ShapeMesh(const contact::Shape& s) {
+  using contact::ShapeType;
+  const Eigen::Vector3d z(0, 0, 1);
+  switch (s.type) {
+    case ShapeType::kBox:
+      return BoxMesh(s.size);
+    case ShapeType::kSphere:
+      return std::make_shared<TriangleMesh>(
+          geometry::MakeCapsule(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), s.size.x(), 32, 8));
+    case ShapeType::kCapsule:  // length: the cylinder between the caps (ODE's convention)
+      return std::make_shared<TriangleMesh>(geometry::MakeCapsule(
+          -z * s.size.y() / 2, z * s.size.y() / 2, s.size.x(), 32, 8));
+    case ShapeType::kCylinder:
+      return std::make_shared<TriangleMesh>(geometry::MakeRoundedCylinder(
+          -z * s.size.y() / 2, z * s.size.y() / 2, s.size.x(), 0, 32, 1));
+    case ShapeType::kPlane: {
+      // A thin 4 m square slab just below the plane's surface (z < 0 of its frame).
+      TriangleMesh m = MakeBox(Eigen::Vector3d(4, 4, 0.01));
+      for (auto& v : m.vertices) v.z() -= 0.005;
+      return std::make_shared<TriangleMesh>(std::move(m));
+    }
+    case ShapeType::kMesh:
+      return CachedMesh(s.mesh_path);
+  }
+  throw Error("render: unknown shape type");
+}
+
+MeshPtr CollisionMesh(const robot::CollisionShapeDescription& c) {
+  using Kind = robot::CollisionShapeDescription::Kind;
+  switch (c.kind) {
+    case Kind::kMesh: return CachedMesh(c.mesh_path);
+    case Kind::kBox: return ShapeMesh(contact::Shape::Box(c.size.x(), c.size.y(), c.size.z()));
+    case Kind::kSphere: return ShapeMesh(contact::Shape::Sphere(c.size.x()));
+    case Kind::kCylinder: return ShapeMesh(contact::Shape::Cylinder(c.size.x(), c.size.y()));
+  }
+  throw Error("render: unknown collision shape");
+}
+
+}  // namespace
+
+Overlays Overlays::FromNames(const std::vector<std::string>& names) {
+  Overlays o;
+  for (const std::string& n : names) {
+    if (n == "zones") {
+      o.zones = true;
+    } else if (n == "contacts") {
+      o.contacts = true;
+    } else if (n == "target") {
+      o.target = true;
+    } else if (n == "label") {
+      o.label = true;
+    } else {
+      std::string known;
+      for (const std::string& k : Names()) known += (known.empty() ? "" : ", ") + k;
+      throw Error("overlays: unknown overlay '" + n + "' (known: " + known + ")");
+    }
+  }
+  return o;
+}
+
+std::vector<std::string> Overlays::Names() { return {"zones", "contacts", "target", "label"}; }
+
+MeshPtr CachedMesh(const std::string& path) {
+  static std::mutex mutex;
+  static std::map<std::string, MeshPtr> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(path);
+  if (it != cache.end()) return it->second;
+  MeshPtr m = std::make_shared<TriangleMesh>(geometry::LoadMesh(path));
+  cache.emplace(path, m);
+  return m;
+}
+
+MeshPtr BoxMesh(const Eigen::Vector3d& size) { return std::make_shared<TriangleMesh>(MakeBox(size)); }
+
+TriangleMesh ArrowMesh(double length, double r) {
+  const double head = std::min(length * 0.35, 6 * r);
+  const Eigen::Vector3d z(0, 0, 1);
+  TriangleMesh m;
+  if (length - head > 0)
+    m = geometry::MakeRoundedCylinder(Eigen::Vector3d::Zero(), z * (length - head), r, 0, 16, 1);
+  // The head: a cone from a ring of radius 2.5 r to the tip.
+  const int n = 16, base = static_cast<int>(m.vertices.size());
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    m.vertices.emplace_back(2.5 * r * std::cos(a), 2.5 * r * std::sin(a), length - head);
+  }
+  m.vertices.emplace_back(0, 0, length);
+  m.vertices.emplace_back(0, 0, length - head);
+  for (int i = 0; i < n; ++i) {
+    const int a = base + i, b = base + (i + 1) % n;
+    m.triangles.emplace_back(a, b, base + n);
+    m.triangles.emplace_back(b, a, base + n + 1);
+  }
+  return m;
+}
+
+void AddRobot(const sim::Simulation& sim, const Eigen::VectorXd& q, const Eigen::Vector4d& rgba,
+              SceneView* view) {
+  const robot::RobotDescription& desc = sim.model().description();
+  for (int l = 0; l < static_cast<int>(desc.links.size()); ++l) {
+    const robot::LinkDescription& link = desc.links[l];
+    const Eigen::Isometry3d X_WL = sim.model().CalcLinkPose(l, q);
+    if (!link.mesh_paths.empty()) {
+      for (size_t k = 0; k < link.mesh_paths.size(); ++k)
+        view->items.push_back({CachedMesh(link.mesh_paths[k]), X_WL * link.X_LM[k], rgba});
+    } else {
+      for (const auto& c : link.collisions)
+        view->items.push_back({CollisionMesh(c), X_WL * c.X_LG, rgba});
+    }
+  }
+}
+
+SceneView BuildSceneView(sim::Simulation& sim, const Overlays& overlays) {
+  SceneView view;
+  if (sim.has_robot()) AddRobot(sim, sim.q(), kRobotColour, &view);
+  for (const contact::EnvironmentPart& p : sim.environment()) {
+    const bool plane = p.shape.type == contact::ShapeType::kPlane;
+    DrawItem item{ShapeMesh(p.shape), p.X_WP, plane ? kFloorColour : kEnvironmentColour};
+    item.unbounded = plane;
+    view.items.push_back(item);
+  }
+  for (const sim::BodyPartSpec& b : sim.body_parts()) {
+    Eigen::Isometry3d X_WP = b.X_WP;  // sprung parts translate only
+    X_WP.translation() = sim.BodyPartPosition(b.name);
+    view.items.push_back({ShapeMesh(b.item.shape), X_WP, kBodyPartColour});
+  }
+  if (overlays.zones) {
+    for (const scene::Zone& z : sim.zones())
+      view.items.push_back({BoxMesh(z.size), z.X_WZ, kZoneColour});
+  }
+  if (overlays.target && sim.has_robot() && sim.controller() != nullptr) {
+    const Eigen::VectorXd q_d = sim.controller()->target(sim.time());
+    if (q_d.size() == sim.model().num_dofs()) AddRobot(sim, q_d, kGhostColour, &view);
+  }
+  if (overlays.contacts && sim.has_robot()) {
+    static const MeshPtr dot = std::make_shared<TriangleMesh>(geometry::MakeCapsule(
+        Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.008, 16, 4));
+    for (const contact::PairReport& c : sim.Contacts()) {
+      DrawItem d{dot, Eigen::Isometry3d(Eigen::Translation3d(c.p_WC)), kContactColour};
+      d.on_top = true;
+      view.items.push_back(d);
+      const double f = c.f_C_W.norm();
+      const double length = f * overlays.arrow_scale;
+      if (!(length > 1e-4)) continue;
+      // Frame A: z along the force on the link, at the contact point.
+      Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
+      X_WA.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), c.f_C_W / f)
+                          .toRotationMatrix();
+      X_WA.translation() = c.p_WC;
+      DrawItem a{std::make_shared<TriangleMesh>(ArrowMesh(length, 0.004)), X_WA, kContactColour};
+      a.on_top = true;
+      view.items.push_back(a);
+    }
+  }
+  if (overlays.label) {
+    // The run's name: its output folder, else its script.
+    const std::string& named =
+        sim.options().out_dir.empty() ? sim.options().script : sim.options().out_dir;
+    std::string run = fs::path(named).filename().string();
+    if (run.empty()) run = fs::path(named).parent_path().filename().string();
+    char t[64];
+    std::snprintf(t, sizeof t, "t = %.3f s", sim.time());
+    view.label = std::string(t) + (run.empty() ? "" : "  " + run);
+  }
+  return view;
+}
+
+}  // namespace clampsim::render

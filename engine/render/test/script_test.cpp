@@ -1,0 +1,154 @@
+// sim:snapshot and sim:plot from scripts: snapshots at a time, periodic and on events; a run
+// logs byte-identical CSV with and without them; bad input is a clear error; `clampsim
+// render` mode renders the set-up without running it.
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "lua/script.h"
+#include "render/renderer.h"
+
+namespace clampsim::lua {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The hand pressed against the wall (scripts/hand_wall_press.lua), with snapshots when
+// `snap` is set.
+const char* kScene = R"(
+local snap = clampsim.param("snap", false)
+local sim = clampsim.new{ duration = clampsim.param("duration", 3) }
+local panda = sim:robot("robots/panda/panda.urdf")
+sim:environment("environments/wall.lua")
+sim:bodypart("m_hand", { name = "hand", pose = { xyz = { 0.534, 0, 0.60 }, rpy = { 0, math.pi / 2, 0 } } })
+sim:zone{ name = "cell", box = { center = { 0.5, 0, 0.5 }, size = { 1, 1.6, 1 } }, items = { "m_hand" } }
+local home = { 0, -math.pi / 4, 0, -3 * math.pi / 4, 0, math.pi / 2, math.pi / 4 }
+panda:set_q(home)
+local ctl = panda:controller("joint_impedance", { q_d = home })
+sim:at(0.2, function() ctl:set_target({ 0, 0.2, 0, -1.6, 0, 1.8, math.pi / 4 }, 2.0) end)
+sim:log{ "t", "q", "tau_J", "contact.hand.force", "contact.wall.force" }
+if snap then
+  local o = { "zones", "contacts", "target" }
+  sim:snapshot{ at = 0.5, file = "at.png", width = 160, height = 120, overlays = o }
+  sim:snapshot{ every = 1.0, file = "every.png", width = 160, height = 120, camera = "front" }
+  sim:snapshot{ on = "contact", file = "contact.png", width = 160, height = 120, overlays = o }
+  sim:snapshot{ on = "peak_force", file = "peak.png", width = 160, height = 120, overlays = o,
+                camera = { eye = { -1.0, -1.6, 1.3 }, target = { 0.5, 0, 0.5 }, fov = 40 } }
+end
+sim:run()
+if snap then
+  sim:plot{ file = "force.png", y = { "contact.hand.force" }, ylabel = "N", hlines = { 140 },
+            width = 400, height = 300 }
+end
+)";
+
+class SnapshotScript : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("clampsim_render_script_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  std::string Write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  std::string Run(const std::string& script, const std::string& out,
+                  std::map<std::string, std::string> sets = {}) {
+    ScriptOptions o;
+    o.path = script;
+    o.out_dir = (dir_ / out).string();
+    o.sets = std::move(sets);
+    try {
+      RunScript(o);
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      return m.substr(0, m.find('\n'));
+    }
+    return "";
+  }
+  static std::string Bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  fs::path dir_;
+};
+
+TEST_F(SnapshotScript, SnapshotsFireAndDoNotChangeTheLog) {
+  const std::string script = Write("scene.lua", kScene);
+  ASSERT_EQ(Run(script, "plain"), "");
+  ASSERT_EQ(Run(script, "snap", {{"snap", "true"}}), "");
+  const std::string log = Bytes(dir_ / "plain" / "log.csv");
+  EXPECT_GT(log.size(), 10000u);
+  EXPECT_EQ(log, Bytes(dir_ / "snap" / "log.csv"));
+  for (const std::string f : {"at.png", "every_0001000.png", "every_0002000.png",
+                              "contact.png", "peak.png", "force.png"}) {
+    ASSERT_TRUE(fs::exists(dir_ / "snap" / f)) << f;
+  }
+  const render::Image at = render::ReadPng((dir_ / "snap" / "at.png").string());
+  EXPECT_EQ(at.width, 160);
+  EXPECT_EQ(at.height, 120);
+  const render::Image plot = render::ReadPng((dir_ / "snap" / "force.png").string());
+  EXPECT_EQ(plot.width, 400);
+  EXPECT_EQ(plot.height, 300);
+  // The contact frame comes before the peak: they differ.
+  EXPECT_NE(Bytes(dir_ / "snap" / "contact.png"), Bytes(dir_ / "snap" / "at.png"));
+}
+
+TEST_F(SnapshotScript, BadInputIsAClearError) {
+  const std::string head =
+      "local sim = clampsim.new{ duration = 0.01 }\n"
+      "sim:robot('robots/panda/panda.urdf')\n";
+  auto error = [&](const std::string& line) {
+    return Run(Write("bad.lua", head + line + "\n"), "bad");
+  };
+  EXPECT_NE(error("sim:snapshot{ at = 0, file = 'a.png', overlays = { 'obb' } }")
+                .find("unknown overlay 'obb'"),
+            std::string::npos);
+  EXPECT_NE(error("sim:snapshot{ at = 0, file = 'a.png', width = 0 }").find("width and height"),
+            std::string::npos);
+  EXPECT_NE(error("sim:snapshot{ at = 0, file = 'a.png', height = 100000 }").find("width and height"),
+            std::string::npos);
+  EXPECT_NE(error("sim:snapshot{ at = 0, file = 'a.png', camera = { eye = {0, 0, 2}, "
+                  "target = {0, 0, 0}, up = {0, 0, 1} } }")
+                .find("up is parallel"),
+            std::string::npos);
+  EXPECT_NE(error("sim:snapshot{ at = 0, file = '/nonexistent_dir/a.png' }")
+                .find("cannot write '/nonexistent_dir/a.png'"),
+            std::string::npos);
+  EXPECT_NE(error("sim:snapshot{ at = 0, file = 'a.png', camera = 'back' }")
+                .find("unknown camera 'back'"),
+            std::string::npos);
+  EXPECT_NE(error("sim:snapshot{ on = 'clamp', file = 'a.png' }").find("clamp monitor"),
+            std::string::npos);
+  EXPECT_NE(error("sim:snapshot{ at = 0, every = 1, file = 'a.png' }").find("exactly one"),
+            std::string::npos);
+  EXPECT_NE(error("sim:snapshot{ at = 0, file = 'a.png', zoom = 2 }").find("zoom"),
+            std::string::npos);
+  EXPECT_NE(error("sim:log{ 't' } sim:run() sim:plot{ file = 'p.png', y = { 'nope' } }").find("no column 'nope'"),
+            std::string::npos);
+}
+
+TEST_F(SnapshotScript, RenderModeRendersTheSetUpWithoutRunning) {
+  const std::string script = Write("scene.lua", kScene);
+  ScriptOptions o;
+  o.path = script;
+  o.out_dir = (dir_ / "render").string();
+  o.render.file = (dir_ / "setup.png").string();
+  o.render.width = 200;
+  o.render.height = 150;
+  o.render.overlays = {"zones"};
+  RunScript(o);
+  const render::Image img = render::ReadPng(o.render.file);
+  EXPECT_EQ(img.width, 200);
+  EXPECT_FALSE(fs::exists(dir_ / "render" / "log.csv") &&
+               fs::file_size(dir_ / "render" / "log.csv") > 1000);
+}
+
+}  // namespace
+}  // namespace clampsim::lua
