@@ -92,6 +92,8 @@ void Plot(const PlotSpec& spec) {
   } else {  // bars
     g << "set style data histograms\nset style histogram cluster gap 1\n"
       << "set style fill solid 0.8 border -1\nset boxwidth 0.9\n"
+      // Bars start at zero, so their lengths compare; the key sits outside the bars.
+      << "set yrange [0:*]\nset key outside top center horizontal\n"
       << "set key autotitle columnhead\nplot ";
     for (size_t k = 0; k < iy.size(); ++k)
       g << (k ? ", " : "") << data << " using " << iy[k] << (k ? "" : ":xtic(" + std::to_string(ix) + ")")
