@@ -20,21 +20,6 @@
 namespace clampsim::cli {
 namespace {
 
-geometry::TriangleMesh BoxMesh(const Eigen::Vector3d& side) {
-  const Eigen::Vector3d half = 0.5 * side;
-  geometry::TriangleMesh box;
-  for (int k = 0; k < 8; ++k)
-    box.vertices.emplace_back((k & 1 ? 1 : -1) * half.x(), (k & 2 ? 1 : -1) * half.y(),
-                              (k & 4 ? 1 : -1) * half.z());
-  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
-    box.triangles.emplace_back(f[0], f[1], f[2]);
-    box.triangles.emplace_back(f[0], f[2], f[3]);
-  }
-  return box;
-}
-
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -46,8 +31,8 @@ int RunObbTreeBenchmark() {
   for (int i = 0; i < geometry::kPandaLinkCount; ++i)
     meshes.emplace_back(geometry::PandaMeshFileName(i), geometry::MakePandaLinkMesh(i));
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
-  meshes.emplace_back("box_a", BoxMesh({0.15, 0.15, 0.3}));
-  meshes.emplace_back("box_b", BoxMesh({0.3, 0.1, 0.12}));
+  meshes.emplace_back("box_a", geometry::MakeBox({0.15, 0.15, 0.3}));
+  meshes.emplace_back("box_b", geometry::MakeBox({0.3, 0.1, 0.12}));
   meshes.emplace_back("cylinder",
                       geometry::MakeRoundedCylinder(-0.2 * z, 0.2 * z, 0.06, 0.0, 48, 1));
   meshes.emplace_back("sphere", geometry::MakeCapsule(Eigen::Vector3d::Zero(),

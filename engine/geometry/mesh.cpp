@@ -452,4 +452,20 @@ double WindingNumber(const TriangleMesh& mesh, const Eigen::Vector3d& point) {
   return total / (4.0 * kPi);
 }
 
+TriangleMesh MakeBox(const Eigen::Vector3d& size) {
+  TriangleMesh box;
+  const Eigen::Vector3d half = size / 2;
+  for (int k = 0; k < 8; ++k)
+    box.vertices.emplace_back((k & 1 ? 1 : -1) * half.x(), (k & 2 ? 1 : -1) * half.y(),
+                              (k & 4 ? 1 : -1) * half.z());
+  // Counter-clockwise seen from outside.
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    box.triangles.emplace_back(f[0], f[1], f[2]);
+    box.triangles.emplace_back(f[0], f[2], f[3]);
+  }
+  return box;
+}
+
 }  // namespace clampsim::geometry

@@ -53,6 +53,9 @@ MeshCheck CheckMesh(const TriangleMesh& mesh);
 // One-line summary of a check, for log and test messages.
 std::string Describe(const MeshCheck& check);
 
+// Closed axis-aligned box of the given full side lengths, centred at the origin, outward.
+TriangleMesh MakeBox(const Eigen::Vector3d& size);
+
 // Closed capsule around the segment p0-p1: a cylinder of the given radius with a hemisphere on
 // each end (so it reaches `radius` beyond p0 and p1). The polygon has segments_around sides and
 // each hemisphere rings_per_cap latitude steps; all vertices lie on the exact capsule, so the

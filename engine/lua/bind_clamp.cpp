@@ -208,17 +208,7 @@ geometry::TriangleMesh MeshFromSpec(lua_State* L, const std::string& ctx, std::s
     const Eigen::Vector3d half = 0.5 * OptVectorField(L, 1, "box", 3, Eigen::Vector3d::Zero(), ctx);
     if (!(half.minCoeff() > 0.0)) throw Error(ctx + ": field 'box' needs sides > 0 m");
     *name = "box";
-    geometry::TriangleMesh box;
-    for (int k = 0; k < 8; ++k)
-      box.vertices.emplace_back((k & 1 ? 1 : -1) * half.x(), (k & 2 ? 1 : -1) * half.y(),
-                                (k & 4 ? 1 : -1) * half.z());
-    const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                             {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    for (const auto& f : faces) {
-      box.triangles.emplace_back(f[0], f[1], f[2]);
-      box.triangles.emplace_back(f[0], f[2], f[3]);
-    }
-    return box;
+    return geometry::MakeBox(2 * half);
   }
   if (HasField(L, 1, "sphere")) {
     const double r = OptNumberField(L, 1, "sphere", 0.0, ctx);

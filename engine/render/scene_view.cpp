@@ -13,6 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using geometry::MakeBox;
 using geometry::TriangleMesh;
 using MeshPtr = std::shared_ptr<const TriangleMesh>;
 
@@ -23,22 +24,6 @@ const Eigen::Vector4d kFloorColour(0.55, 0.57, 0.60, 1);
 const Eigen::Vector4d kBodyPartColour(0.93, 0.72, 0.58, 1);
 const Eigen::Vector4d kZoneColour(0.25, 0.45, 0.95, 0.22);
 const Eigen::Vector4d kContactColour(0.90, 0.10, 0.10, 1);
-
-TriangleMesh MakeBox(const Eigen::Vector3d& size) {
-  TriangleMesh m;
-  const Eigen::Vector3d h = size / 2;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back((i & 1 ? 1 : -1) * h.x(), (i & 2 ? 1 : -1) * h.y(),
-                            (i & 4 ? 1 : -1) * h.z());
-  // Counter-clockwise seen from outside.
-  const int f[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                       {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : f) {
-    m.triangles.emplace_back(q[0], q[1], q[2]);
-    m.triangles.emplace_back(q[0], q[2], q[3]);
-  }
-  return m;
-}
 
 MeshPtr ShapeMesh(const contact::Shape& s) {
   using contact::ShapeType;

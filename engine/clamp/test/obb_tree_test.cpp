@@ -26,20 +26,8 @@ namespace {
 
 using geometry::TriangleMesh;
 
-// An axis-aligned closed box mesh, outward normals.
-TriangleMesh BoxMesh(const Eigen::Vector3d& half) {
-  TriangleMesh mesh;
-  for (int k = 0; k < 8; ++k)
-    mesh.vertices.emplace_back((k & 1 ? 1 : -1) * half.x(), (k & 2 ? 1 : -1) * half.y(),
-                               (k & 4 ? 1 : -1) * half.z());
-  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
-    mesh.triangles.emplace_back(f[0], f[1], f[2]);
-    mesh.triangles.emplace_back(f[0], f[2], f[3]);
-  }
-  return mesh;
-}
+// An axis-aligned closed box mesh of the given half extents, outward normals.
+TriangleMesh BoxMesh(const Eigen::Vector3d& half) { return geometry::MakeBox(2 * half); }
 
 ObbTreeParams SmallParams() {
   ObbTreeParams p;
