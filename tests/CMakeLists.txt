@@ -78,3 +78,9 @@ add_test(NAME cli.run_expectation_fails
          COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};run;tests/cli/expect_fails.lua;--out;${TEST_OUT}/expect_fails"
          -DEXPECT_FAIL=ON "-DREGEX=expectation failed: expect_le x: 2 > bound 1 \\(tests/cli/expect_fails.lua:6\\).*expect_before event a before b: t_a = nan is not before t_b = 1.*expect_ge never recorded: nan < bound 0"
          -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${expect})
+# Behaviour fingerprint (tests/behaviour/): the shipped scripts' CSV logs and summaries hashed
+# against recorded values, so a refactor proves it changed no physics.
+add_test(NAME behaviour.hashes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/behaviour/hashes.sh ${EXE} ${TEST_OUT}/behaviour
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(behaviour.hashes PROPERTIES LABELS regression TIMEOUT 1500)

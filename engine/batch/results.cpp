@@ -8,17 +8,14 @@
 #include <set>
 
 #include "common/error.h"
+#include "common/format.h"
 
 namespace clampsim::batch {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Number(double v) {
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, r.ptr);
-}
+std::string Number(double v) { return FormatExact(v); }
 
 // RFC 4180: quote fields holding a comma, quote or line break.
 std::string CsvField(const std::string& s) {

@@ -8,6 +8,7 @@
 #include <lua.hpp>
 
 #include "common/error.h"
+#include "common/format.h"
 
 namespace clampsim::batch {
 namespace {
@@ -21,9 +22,7 @@ std::string ValueText(lua_State* L, int index, const std::string& where) {
     case LUA_TSTRING: return lua_tostring(L, index);
     case LUA_TNUMBER: {
       if (lua_isinteger(L, index)) return std::to_string(lua_tointeger(L, index));
-      char buffer[32];
-      const auto r = std::to_chars(buffer, buffer + sizeof buffer, lua_tonumber(L, index));
-      return std::string(buffer, r.ptr);
+      return FormatExact(lua_tonumber(L, index));
     }
     default:
       throw Error(where + ": expected a number, string or boolean, got " +

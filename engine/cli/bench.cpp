@@ -14,6 +14,7 @@
 #include <Simbody.h>
 #include <nlohmann/json.hpp>
 
+#include "common/data_path.h"
 #include "common/error.h"
 #include "lua/drive_params_file.h"
 #include "lua/script.h"
@@ -21,10 +22,6 @@
 #include "render/scene_view.h"
 #include "robot/robot.h"
 #include "robot/robot_description.h"
-
-#ifndef CLAMPSIM_DATA_DIR
-#define CLAMPSIM_DATA_DIR "."
-#endif
 
 namespace clampsim::cli {
 namespace {
@@ -36,9 +33,7 @@ const char kScript[] = "scripts/panda_hold_and_move.lua";
 const char kUrdf[] = "robots/panda/panda.urdf";
 const char kParams[] = "robots/panda/flexible.lua";
 
-std::string DataPath(const std::string& relative) {
-  return fs::exists(relative) ? relative : (fs::path(CLAMPSIM_DATA_DIR) / relative).string();
-}
+std::string DataPath(const std::string& relative) { return FindDataFile(relative); }
 
 struct ScriptRun {
   double sim_time = 0, wall = 0;

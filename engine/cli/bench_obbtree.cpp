@@ -16,13 +16,10 @@
 #include "clamp/obb_tree.h"
 #include "clamp/obb_tree_cache.h"
 #include "clamp/scene_trees.h"
+#include "common/data_path.h"
 #include "common/error.h"
 #include "geometry/mesh.h"
 #include "geometry/panda_meshes.h"
-
-#ifndef CLAMPSIM_DATA_DIR
-#define CLAMPSIM_DATA_DIR "."
-#endif
 
 namespace clampsim::cli {
 namespace {
@@ -49,8 +46,7 @@ int RunObbTreeBenchmark() {
   for (int i = 0; i < geometry::kPandaLinkCount; ++i)
     scene.push_back({geometry::PandaMeshFileName(i), geometry::MakePandaLinkMesh(i), 0});
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
-  scene.push_back({"wedge", geometry::LoadMesh(std::string(CLAMPSIM_DATA_DIR) +
-                                               "/environments/meshes/wedge.obj"), 0});
+  scene.push_back({"wedge", geometry::LoadMesh(FindDataFile("environments/meshes/wedge.obj")), 0});
   scene.push_back({"box_a", geometry::MakeBox({0.15, 0.15, 0.3}), 0});
   scene.push_back({"box_b", geometry::MakeBox({0.3, 0.1, 0.12}), 0});
   scene.push_back(

@@ -29,17 +29,24 @@
 
 namespace {
 
+// --set name=value ... of run, test and render.
+std::map<std::string, std::string> ParseSets(const std::vector<std::string>& sets) {
+  std::map<std::string, std::string> out;
+  for (const std::string& s : sets) {
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw clampsim::Error("--set '" + s + "': expected name=value");
+    out[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  return out;
+}
+
 int RunCommand(const std::string& script, const std::string& out,
                const std::vector<std::string>& sets) {
   clampsim::lua::ScriptOptions options;
   options.path = script;
   options.out_dir = out;
-  for (const std::string& s : sets) {
-    const size_t eq = s.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw clampsim::Error("--set '" + s + "': expected name=value");
-    options.sets[s.substr(0, eq)] = s.substr(eq + 1);
-  }
+  options.sets = ParseSets(sets);
   // One progress line on a terminal only: never when piped or under CI.
   options.progress = isatty(fileno(stderr)) && std::getenv("CI") == nullptr;
   const clampsim::lua::ScriptOutcome outcome = clampsim::lua::RunScript(options);
@@ -56,17 +63,6 @@ int RunCommand(const std::string& script, const std::string& out,
     ++failed;
   }
   return failed ? 1 : 0;
-}
-
-std::map<std::string, std::string> ParseSets(const std::vector<std::string>& sets) {
-  std::map<std::string, std::string> out;
-  for (const std::string& s : sets) {
-    const size_t eq = s.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw clampsim::Error("--set '" + s + "': expected name=value");
-    out[s.substr(0, eq)] = s.substr(eq + 1);
-  }
-  return out;
 }
 
 // The executable the sweep's runs start: this one.
@@ -245,12 +241,7 @@ int main(int argc, char** argv) {
       options.path = scene;
       options.out_dir = (std::filesystem::temp_directory_path() /
                          ("clampsim-render-" + std::to_string(::getpid()))).string();
-      for (const std::string& s : render_sets) {
-        const size_t eq = s.find('=');
-        if (eq == std::string::npos || eq == 0)
-          throw clampsim::Error("--set '" + s + "': expected name=value");
-        options.sets[s.substr(0, eq)] = s.substr(eq + 1);
-      }
+      options.sets = ParseSets(render_sets);
       std::filesystem::remove(render_out);  // so a script that never calls sim:run() is caught
       options.render.file = render_out;
       options.render.camera = camera;

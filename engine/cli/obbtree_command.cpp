@@ -9,12 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "clamp/obb_tree_cache.h"
+#include "common/data_path.h"
 #include "common/error.h"
 #include "geometry/mesh.h"
-
-#ifndef CLAMPSIM_DATA_DIR
-#define CLAMPSIM_DATA_DIR "."
-#endif
 
 namespace clampsim::cli {
 namespace {
@@ -29,10 +26,7 @@ geometry::TriangleMesh LoadInspectedMesh(const std::string& spec) {
       throw Error("obbtree: '" + spec + "': expected box:LX,LY,LZ with sides > 0 m");
     return geometry::MakeBox(size);
   }
-  std::filesystem::path path(spec);
-  if (!std::filesystem::exists(path) && path.is_relative() &&
-      std::filesystem::exists(std::filesystem::path(CLAMPSIM_DATA_DIR) / path))
-    path = std::filesystem::path(CLAMPSIM_DATA_DIR) / path;
+  const std::filesystem::path path(FindDataFile(spec));
   if (!std::filesystem::exists(path)) throw Error("obbtree: mesh '" + spec + "' not found");
   return geometry::LoadMesh(path.string());
 }

@@ -17,12 +17,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/data_path.h"
 #include "common/error.h"
 #include "render/plot.h"
-
-#ifndef CLAMPSIM_DATA_DIR
-#define CLAMPSIM_DATA_DIR "."
-#endif
 
 extern char** environ;
 
@@ -44,11 +41,7 @@ struct ScriptRun {
   std::vector<std::string> plot_errors;
 };
 
-std::string Resolve(const std::string& path) {
-  if (fs::exists(path)) return path;
-  const fs::path in_tree = fs::path(CLAMPSIM_DATA_DIR) / path;
-  return fs::exists(in_tree) ? in_tree.string() : path;
-}
+std::string Resolve(const std::string& path) { return FindDataFile(path); }
 
 Json ReadJson(const fs::path& path) {
   std::ifstream in(path);

@@ -1,2 +1,3 @@
-add_library(clampsim_common INTERFACE)
-target_include_directories(clampsim_common INTERFACE ${PROJECT_SOURCE_DIR}/engine)
+add_library(clampsim_common STATIC atomic_file.cpp data_path.cpp)
+target_include_directories(clampsim_common PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+target_compile_definitions(clampsim_common PRIVATE CLAMPSIM_DATA_DIR="${PROJECT_SOURCE_DIR}")

@@ -130,14 +130,10 @@ CartesianController::CartesianController(const CartesianParams& params,
   const int shoulder = d.num_dofs() > 1 ? d.movable_joint(1).child_link : 0;
   reach_ = params_.p_LE.norm();
   for (int link = params_.link; link != shoulder && link > 0;) {
-    int parent = -1;
-    for (const robot::JointDescription& j : d.joints) {
-      if (j.child_link != link) continue;
-      reach_ += j.X_PJ.translation().norm();
-      parent = j.parent_link;
-    }
-    if (parent < 0) break;
-    link = parent;
+    const int joint = d.parent_joint(link);
+    if (joint < 0) break;
+    reach_ += d.joints[joint].X_PJ.translation().norm();
+    link = d.joints[joint].parent_link;
   }
   p_shoulder_W_ = model.CalcLinkPose(shoulder, q0).translation();
   const Eigen::Isometry3d X_WL = model.CalcLinkPose(params_.link, q0);

@@ -3,6 +3,5 @@ add_library(clampsim_lua STATIC lua_util.cpp drive_params_file.cpp module.cpp bi
             bind_scene.cpp bind_monitor.cpp bind_render.cpp bind_report.cpp expectations.cpp
             bind_cartesian.cpp)
 target_link_libraries(clampsim_lua PUBLIC clampsim_sim clampsim_clamp clampsim_render PkgConfig::LUA)
-target_compile_definitions(clampsim_lua PRIVATE CLAMPSIM_VERSION="${PROJECT_VERSION}"
-                           CLAMPSIM_DATA_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(clampsim_lua PRIVATE CLAMPSIM_VERSION="${PROJECT_VERSION}")
 add_subdirectory(test)

@@ -115,10 +115,7 @@ std::unique_ptr<control::JointController> MakeCartesianController(lua_State* L, 
           for (const Eigen::Vector3d& v : geometry::LoadMesh(c.mesh_path).vertices) set.p_L.push_back(c.X_LG * v);
         }
         if (!set.p_L.empty()) points.push_back(set);
-        int parent = -1;
-        for (const robot::JointDescription& j : d.joints)
-          if (j.child_link == link) parent = j.parent_link;
-        link = parent;
+        link = d.parent_link(link);
       }
       if (points.empty()) throw Error(ctx + ": contact_point 'forward': the end-effector has no collision mesh");
       const robot::RigidModel* model = &sim.model();
@@ -138,12 +135,7 @@ std::unique_ptr<control::JointController> MakeCartesianController(lua_State* L, 
           if (c.kind == robot::CollisionShapeDescription::Kind::kMesh) return true;
         return false;
       };
-      while (tree_link >= 0 && !has_mesh(tree_link)) {
-        int parent = -1;
-        for (const robot::JointDescription& j : d.joints)
-          if (j.child_link == tree_link) parent = j.parent_link;
-        tree_link = parent;
-      }
+      while (tree_link >= 0 && !has_mesh(tree_link)) tree_link = d.parent_link(tree_link);
       if (tree_link < 0) throw Error(ctx + ": contact_point 'obb_centre': the end-effector has no collision mesh");
       const sim::Simulation* s = &sim;
       const robot::RigidModel* model = &sim.model();

@@ -116,12 +116,12 @@ int l_obb_random_pairs(lua_State* L) {
     const double seed = OptNumberField(L, 1, "seed", 1, ctx);
     const double repeats = OptNumberField(L, 1, "repeats", 5, ctx);
     if (!(n >= 1 && n <= 1e7) || n != std::floor(n))
-      throw Error(ctx + ": field 'n' must be an integer in [1, 1e7] (got " + FormatNumber(n) + ")");
+      throw Error(ctx + ": field 'n' must be an integer in [1, 1e7] (got " + FormatExact(n) + ")");
     if (!(seed >= 0) || seed != std::floor(seed))
-      throw Error(ctx + ": field 'seed' must be an integer >= 0 (got " + FormatNumber(seed) + ")");
+      throw Error(ctx + ": field 'seed' must be an integer >= 0 (got " + FormatExact(seed) + ")");
     if (!(repeats >= 0 && repeats <= 1000) || repeats != std::floor(repeats))
       throw Error(ctx + ": field 'repeats' must be an integer in [0, 1000] (got " +
-                  FormatNumber(repeats) + ")");
+                  FormatExact(repeats) + ")");
     o.n = static_cast<int>(n);
     o.seed = static_cast<uint64_t>(seed);
     o.side_max = OptNumberField(L, 1, "side_max", o.side_max, ctx);
@@ -129,7 +129,7 @@ int l_obb_random_pairs(lua_State* L) {
     if (!(o.side_max > 0) || !std::isfinite(o.side_max) || !(o.offset_max >= 0) ||
         !std::isfinite(o.offset_max)) {
       throw Error(ctx + ": fields 'side_max' (> 0) and 'offset_max' (>= 0) must be finite (got " +
-                  FormatNumber(o.side_max) + ", " + FormatNumber(o.offset_max) + ")");
+                  FormatExact(o.side_max) + ", " + FormatExact(o.offset_max) + ")");
     }
     const bool samples = OptBoolField(L, 1, "samples", false, ctx);
 
@@ -189,8 +189,8 @@ int IntegerField(lua_State* L, int table, const char* key, double fallback, doub
                  const std::string& ctx) {
   const double v = OptNumberField(L, table, key, fallback, ctx);
   if (!(v >= lo && v <= hi) || v != std::floor(v))
-    throw Error(ctx + ": field '" + key + "' must be an integer in [" + FormatNumber(lo) + ", " +
-                FormatNumber(hi) + "] (got " + FormatNumber(v) + ")");
+    throw Error(ctx + ": field '" + key + "' must be an integer in [" + FormatExact(lo) + ", " +
+                FormatExact(hi) + "] (got " + FormatExact(v) + ")");
   return static_cast<int>(v);
 }
 

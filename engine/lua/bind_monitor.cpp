@@ -15,7 +15,7 @@ int WholeField(lua_State* L, int table, const char* key, int fallback, int lo, i
   const double v = OptNumberField(L, table, key, fallback, ctx);
   if (!(v >= lo && v <= hi) || v != std::floor(v))
     throw Error(ctx + ": field '" + key + "' must be a whole number in [" + std::to_string(lo) +
-                ", " + std::to_string(hi) + "], got " + FormatNumber(v));
+                ", " + std::to_string(hi) + "], got " + FormatExact(v));
   return static_cast<int>(v);
 }
 

@@ -102,8 +102,8 @@ void ReadImageFields(lua_State* L, int table, const std::string& ctx, SnapshotSp
       w != std::floor(w) || h != std::floor(h))
     throw Error(ctx + ": width and height must be whole numbers of px in [" +
                 std::to_string(render::kMinImageSize) + ", " +
-                std::to_string(render::kMaxImageSize) + "], got " + FormatNumber(w) + "x" +
-                FormatNumber(h));
+                std::to_string(render::kMaxImageSize) + "], got " + FormatExact(w) + "x" +
+                FormatExact(h));
   spec->width = static_cast<int>(w);
   spec->height = static_cast<int>(h);
   if (lua_getfield(L, table, "overlays") != LUA_TNIL) {

@@ -45,7 +45,7 @@ void ReadJointTable(lua_State* L, const std::string& where, robot::JointDrivePar
     const bool ok = is_number && std::isfinite(v) &&
                     (sign_free || (f.positive ? v > 0 : v >= 0));
     if (!ok) {
-      throw Error(where + "." + f.name + " = " + (is_number ? FormatNumber(v) : "(not a number)") +
+      throw Error(where + "." + f.name + " = " + (is_number ? FormatExact(v) : "(not a number)") +
                   " is invalid: expected a " + (sign_free ? "finite" : f.positive ? "positive finite" : "finite non-negative") +
                   " " + f.unit);
     }

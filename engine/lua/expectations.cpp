@@ -5,18 +5,14 @@
 #include <cstdio>
 #include <sstream>
 
+#include "common/format.h"
 #include "lua/bindings.h"
 #include "lua/lua_util.h"
 
 namespace clampsim::lua {
 
 namespace {
-// Ten significant digits: enough to see a difference, short enough to read.
-std::string Num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v);
-  return buffer;
-}
+std::string Num(double v) { return FormatExact(v); }
 }  // namespace
 
 std::string Expectation::Describe() const {

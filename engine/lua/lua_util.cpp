@@ -67,13 +67,6 @@ void ProtectedCall(lua_State* L, int nargs, int nresults) {
   }
 }
 
-std::string FormatNumber(double v) {
-  if (std::isnan(v)) return "nan";
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  return std::string(buffer, r.ptr);
-}
-
 void CheckKeys(lua_State* L, int table, const std::vector<std::string>& allowed,
                const std::string& context) {
   table = lua_absindex(L, table);

@@ -11,6 +11,7 @@
 #include <lua.hpp>
 
 #include "common/error.h"
+#include "common/format.h"
 
 namespace clampsim::lua {
 
@@ -32,7 +33,6 @@ const std::string* ScriptPath(lua_State* L);
 // Undoes Lua's shortening of a long chunk name (the script path) in a message.
 std::string RestoreChunkName(const std::string& message, const std::string& path);
 
-std::string FormatNumber(double v);  // "nan" for any NaN, shortest form otherwise
 
 // Table field access; `context` names the call for messages, e.g. "clampsim.new".
 void CheckKeys(lua_State* L, int table, const std::vector<std::string>& allowed,

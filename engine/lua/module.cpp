@@ -1,15 +1,12 @@
 #include <filesystem>
 
+#include "common/data_path.h"
 #include "lua/bindings.h"
 #include "lua/lua_util.h"
 
 #ifndef CLAMPSIM_VERSION
 #define CLAMPSIM_VERSION "0.0.0"
 #endif
-#ifndef CLAMPSIM_DATA_DIR
-#define CLAMPSIM_DATA_DIR "."
-#endif
-
 namespace clampsim::lua {
 namespace {
 
@@ -82,9 +79,7 @@ std::string ResolvePath(lua_State* L, const std::string& path) {
   if (path.empty() || fs::path(path).is_absolute() || fs::exists(path)) return path;
   const fs::path script_dir = fs::path(GetContext(L).script_path).parent_path();
   if (!script_dir.empty() && fs::exists(script_dir / path)) return (script_dir / path).string();
-  const fs::path data = fs::path(CLAMPSIM_DATA_DIR) / path;
-  if (fs::exists(data)) return data.string();
-  return path;
+  return FindDataFile(path);
 }
 
 int OpenModule(lua_State* L) {

@@ -75,6 +75,17 @@ int RobotDescription::FindLink(const std::string& link_name) const {
   return -1;
 }
 
+int RobotDescription::parent_joint(int link) const {
+  for (size_t i = 0; i < joints.size(); ++i)
+    if (joints[i].child_link == link) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotDescription::parent_link(int link) const {
+  const int j = parent_joint(link);
+  return j < 0 ? -1 : joints[j].parent_link;
+}
+
 int RobotDescription::GetLinkIndex(const std::string& link_name,
                                    const std::string& context) const {
   const int i = FindLink(link_name);

@@ -56,6 +56,9 @@ struct RobotDescription {
   // Throws clampsim::Error naming the link and the known ones.
   int GetLinkIndex(const std::string& name, const std::string& context) const;
   const JointDescription& movable_joint(int i) const { return joints[movable_joints[i]]; }
+  // The joint whose child is `link`, and that joint's parent link; -1 for the root.
+  int parent_joint(int link) const;
+  int parent_link(int link) const;
 };
 
 // Reads a URDF file through urdfdom. Throws clampsim::Error naming the file (and, when urdfdom

@@ -1,4 +1,6 @@
-add_library(clampsim_sim STATIC simulation.cpp csv_log.cpp clamp_monitor.cpp)
+add_library(clampsim_sim STATIC simulation.cpp scene_assembly.cpp integrator.cpp summary.cpp
+            signals.cpp robot_signals.cpp contact_signals.cpp controller_signals.cpp
+            clamp_signals.cpp csv_log.cpp clamp_monitor.cpp)
 target_link_libraries(clampsim_sim PUBLIC clampsim_control clampsim_robot clampsim_contact clampsim_scene
                       clampsim_clamp
                       clampsim_report

@@ -1,25 +1,17 @@
 #pragma once
-// Simulation: owns the Simbody system, the robot (plant), its controller's model and
-// controller, and the fixed-period control loop over an error-controlled integrator. One
-// control step, t_k -> t_k + dt:
-//   1. callbacks due at t_k run (user scripts may change targets or stop the run);
-//   2. (plant state) => sensors: q, qdot, theta, thetadot, tau_J, with seeded Gaussian noise;
-//   3. (sensors, model) => tau_d from the controller, limited to |tau| <= tau_max and
-//      |d tau / dt| <= tau_rate_max;
-//   4. the log row for t_k is written (state at t_k and the command computed from it), and
-//      each body part's contact is sampled for the ISO/TS 15066 report;
-//   5. tau_d is held in the State and Simbody integrates to t_k + dt; the drive force
-//      (flexible coupling, torque loop, friction, limits) acts at every integrator stage;
-//   6. divergence checks (NaN, speed, energy) stop the run with the time and the quantity.
+// Simulation: the robot (plant), its controller's model and controller, the scene around it
+// (scene_assembly.h), the clamp monitor, and the fixed-period control loop over an
+// error-controlled integrator. The step's stages, in order, with what each reads and writes,
+// are described once, in engine/sim/README.md, and spelled out in simulation.cpp's StepOnce.
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "contact/contact_model.h"
 #include "control/joint_controllers.h"
@@ -69,6 +61,7 @@ struct SensorNoise {  // standard deviations of additive Gaussian noise
 };
 
 enum class RunStatus { kNotRun, kRunning, kCompleted, kStopped, kDiverged, kError };
+const char* RunStatusName(RunStatus status);  // "completed", ... as summary.json says
 
 class Simulation {
  public:
@@ -79,78 +72,89 @@ class Simulation {
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  const SimulationOptions& options() const { return options_; }
+  const SimulationOptions& options() const;
   double time() const;
-  int64_t step_count() const { return step_; }
+  int64_t step_count() const;
 
+  // --- Scene assembly (scene_assembly.h), before the run ---
   // Adds the robot (one per simulation). The controller's model gets the same description and
   // drive parameters.
   void AddRobot(const robot::RobotDescription& robot, const robot::DriveParams& drive,
                 const robot::RobotOptions& options);
-  bool has_robot() const { return robot_ != nullptr; }
+  bool has_robot() const;
   const robot::Robot& robot() const;
   const robot::RigidModel& model() const;
-
-  // Static environment parts the robot can touch, and the contact settings; before the run.
+  // Static environment parts the robot can touch, and the contact settings.
   void AddEnvironmentPart(const contact::EnvironmentPart& part);
   void SetContactOptions(const contact::ContactOptions& options);
-  const std::vector<contact::EnvironmentPart>& environment() const { return parts_; }
-  // Every touching (link, part) pair now.
-  std::vector<contact::PairReport> Contacts() const;
+  const std::vector<contact::EnvironmentPart>& environment() const;
   void AddBodyPart(const BodyPartSpec& spec);
-  const std::vector<BodyPartSpec>& body_parts() const { return body_parts_; }
+  const std::vector<BodyPartSpec>& body_parts() const;
   Eigen::Vector3d BodyPartPosition(const std::string& name) const;  // p_WP now
   void SetBodyPartRest(const std::string& name, const Eigen::Vector3d& p_W);  // sprung parts
   // Collaborative zones (thesis 2.1.1); the database resolves their items.
   void AddZone(const scene::Zone& zone, const scene::BodyPartDatabase& db);
   scene::ZoneLimits ZoneLimitsAt(const Eigen::Vector3d& p_W,
                                  std::vector<std::string>* zone_names = nullptr) const;
-  const std::vector<scene::Zone>& zones() const { return zones_; }
-
+  const std::vector<scene::Zone>& zones() const;
   // The clamp monitor (clamp_monitor.h): add the robot, the environment and the zones first;
   // it builds or loads its trees here, and is evaluated every control step between the
   // callbacks and the controller (callbacks at t_k see the state of step k-1).
   void AddClampMonitor(const ClampMonitorOptions& options);
-  const ClampMonitor* clamp_monitor() const { return monitor_.get(); }
-  ClampMonitor* mutable_clamp_monitor() { return monitor_.get(); }  // replays, benches
+  const ClampMonitor* clamp_monitor() const;
+  ClampMonitor* mutable_clamp_monitor();  // replays, benches
 
-  // Robot state between steps (before or during a run, from callbacks).
+  // --- State between steps (before or during a run, from callbacks) ---
   void SetConfiguration(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, bool preload);
   void SetMotorState(const Eigen::VectorXd& theta, const Eigen::VectorXd& thetadot);
+  bool started() const;  // the system is built (state set or run begun)
   Eigen::VectorXd q() const;
   Eigen::VectorXd qdot() const;
   Eigen::VectorXd theta() const;
   Eigen::VectorXd thetadot() const;
   Eigen::VectorXd tau_J() const;
-  Eigen::VectorXd tau_d() const;
+  Eigen::VectorXd tau_d() const;        // the torque held in the State (the last integrated)
+  Eigen::VectorXd tau_m() const;        // motor torque of the internal torque loop
+  Eigen::VectorXd tau_friction() const;
+  const Eigen::VectorXd& command() const;  // this step's limited tau_d (the log's tau_d)
+  Eigen::Isometry3d LinkPose(int link) const;  // X_WL of the plant's link now
   double energy() const;
   control::JointSensors ReadSensors();  // with noise: what a controller would see now
+  // This step's contact report: every touching (link or part, part) pair on the state now,
+  // computed once per state and shared by the log, the ISO samples, snapshots, scripts and
+  // the controller's ground-truth contact point.
+  const std::vector<contact::PairReport>& Contacts() const;
 
   void SetController(std::unique_ptr<control::JointController> controller);
-  control::JointController* controller() { return controller_.get(); }
-  void SetNoise(const SensorNoise& noise) { noise_ = noise; }
+  control::JointController* controller();
+  const control::JointController* controller() const;
+  void SetNoise(const SensorNoise& noise);
   // A constant force f_W (N, in W) on the plant's link `link` at the point p_L (m, link frame),
   // held until cleared: a known push for observer tests and scripted disturbances. Several
   // forces add up. The controller's model never sees it.
   void AddExternalForce(int link, const Eigen::Vector3d& p_L, const Eigen::Vector3d& f_W);
   void ClearExternalForces();
 
+  // --- Script hooks and outputs ---
   // Callbacks: every `period` s starting at t = period, or once at the first step t_k >= t.
   void Every(double period, Callback fn);
   void At(double t, Callback fn);
-
-  // Log columns by signal name (see SignalNames()); vectors expand to name.1 ... name.n.
+  // Log columns by signal name (see SignalNames(), signals.h); vectors expand to name.1 ...
   void Log(const std::vector<std::string>& signals, double every = 0);
   static std::vector<std::string> SignalNames();
+  const std::string& log_path() const;  // empty without a log file
   // A named figure for summary.json ("results"), set by scripts.
   void Record(const std::string& key, double value);
-  const std::map<std::string, double>& results() const { return results_; }
-
+  const std::map<std::string, double>& results() const;
+  // A warning: printed on stderr once and listed in summary.json ("warnings").
+  void Warn(const std::string& message);
+  const std::vector<std::string>& warnings() const;
   // Writes a table (e.g. a thesis table or a time series computed by a script) as CSV into
   // the output folder; returns its path.
   std::string WriteTable(const std::string& name, const std::vector<std::string>& columns,
                          const std::vector<std::vector<double>>& rows) const;
 
+  // --- The loop ---
   // Runs to the duration (or until stopped); Step runs n control steps. Both write the log;
   // Run also writes summary.json. Errors are recorded in the summary and re-thrown. Without a
   // robot, Run only writes the summary (a results-only simulation).
@@ -159,9 +163,9 @@ class Simulation {
   void Stop(const std::string& reason);
   // Writes summary.json and closes the log; later calls do nothing. Run() calls it.
   void Finish(RunStatus status, const std::string& reason);
-  RunStatus status() const { return status_; }
-  const std::string& stop_reason() const { return stop_reason_; }
-  double wall_time() const { return wall_time_; }
+  RunStatus status() const;
+  const std::string& stop_reason() const;
+  double wall_time() const;
   // The ISO/TS 15066 verdict on every contact episode of a body part so far (sampled at
   // every control step; open episodes count as ongoing). Empty without body parts.
   report::IsoReport iso_report() const;
@@ -169,35 +173,19 @@ class Simulation {
 
  private:
   struct Impl;
-  void EnsureStarted();
-  void CheckInitialOverlaps();
-  void WriteSummary() const;
+  // The stages of one control step (README.md): each a line of StepOnce.
   void StepOnce();
+  bool RunDueCallbacks(double t);
+  void EvaluateClampMonitor(const control::JointSensors& sensors);
+  Eigen::VectorXd CalcControllerTorque(const control::JointSensors& sensors, double t);
+  void LimitCommand(Eigen::VectorXd* tau) const;
+  void WriteSamples();
+  void Integrate(const Eigen::VectorXd& tau);
   void CheckDivergence();
-  void SampleIsoContacts();
+  void EnsureStarted();
+  void StartIntegrator();
 
-  SimulationOptions options_;
   std::unique_ptr<Impl> impl_;
-  std::unique_ptr<robot::Robot> robot_;
-  std::unique_ptr<robot::RigidModel> model_;
-  std::unique_ptr<control::JointController> controller_;
-  std::vector<contact::EnvironmentPart> parts_;
-  contact::ContactOptions contact_options_;
-  std::unique_ptr<contact::ContactModel> contact_;
-  std::vector<BodyPartSpec> body_parts_;
-  std::vector<scene::Zone> zones_;
-  std::unique_ptr<ClampMonitor> monitor_;
-  scene::BodyPartDatabase zone_db_;
-  SensorNoise noise_;
-  std::mt19937_64 rng_;
-  int64_t step_ = 0;
-  bool stop_requested_ = false;
-  bool finished_ = false;
-  RunStatus status_ = RunStatus::kNotRun;
-  std::string stop_reason_;
-  double wall_time_ = 0;
-  std::map<std::string, double> results_;
-  Eigen::VectorXd last_tau_d_;
 };
 
 }  // namespace clampsim::sim

@@ -1,0 +1,25 @@
+#pragma once
+// What touches a part now, summed over the robot links (or other parts) touching it: the one
+// sum the log (contact.<part>.*), the ISO/TS 15066 samples and the snapshots read, taken from
+// the step's contact report (Simulation::Contacts()).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "contact/contact_model.h"
+
+namespace clampsim::sim {
+
+struct PartContact {
+  Eigen::Vector3d f_W = Eigen::Vector3d::Zero();  // sum of the pairs' f_C_W, N
+  double normal_force = 0;  // sum, N
+  double depth = 0;         // deepest, m
+  double area = 0;          // sum of the patch areas, m^2
+  int count = 0;            // touching pairs
+  std::vector<std::string> links;  // the other side of each pair
+};
+
+PartContact SumPartContacts(const std::vector<contact::PairReport>& pairs, const std::string& part);
+
+}  // namespace clampsim::sim

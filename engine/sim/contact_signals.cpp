@@ -1,0 +1,71 @@
+// The contact module's signals: contact.<part>.<field>, summed over the links touching a part.
+#include <algorithm>
+
+#include "common/error.h"
+#include "sim/contact_report.h"
+#include "sim/signals.h"
+#include "sim/simulation.h"
+
+namespace clampsim::sim {
+
+PartContact SumPartContacts(const std::vector<contact::PairReport>& pairs, const std::string& part) {
+  PartContact c;
+  for (const contact::PairReport& r : pairs) {
+    if (r.part != part) continue;
+    c.f_W += r.f_C_W;
+    c.normal_force += r.normal_force;
+    c.depth = std::max(c.depth, r.depth);
+    c.area += r.area;
+    c.count += 1;
+    c.links.push_back(r.link);
+  }
+  return c;
+}
+
+SignalProvider ContactSignals() {
+  SignalProvider p;
+  p.patterns = {"contact.<part>.<force|normal_force|depth|area|pressure|count>"};
+  p.bases = {"contact"};
+  p.resolve = [](const Simulation& sim, const std::string& name) {
+    const size_t dot = name.find('.');
+    const size_t second = dot == std::string::npos ? std::string::npos : name.find('.', dot + 1);
+    const std::string part =
+        dot == std::string::npos ? ""
+                                 : name.substr(dot + 1, second == std::string::npos
+                                                            ? std::string::npos
+                                                            : second - dot - 1);
+    const std::string field = second == std::string::npos ? "" : name.substr(second + 1);
+    std::string known;
+    bool known_part = false;
+    for (const auto& e : sim.environment()) {
+      known_part = known_part || e.name == part;
+      known += (known.empty() ? "" : ", ") + e.name;
+    }
+    for (const auto& b : sim.body_parts()) {
+      known_part = known_part || b.name == part;
+      known += (known.empty() ? "" : ", ") + b.name;
+    }
+    if (!known_part)
+      throw Error("sim:log: '" + name + "': no environment or body part named '" + part +
+                  "' (known: " + (known.empty() ? "none" : known) + ")");
+    static const std::vector<std::string> fields = {"force", "normal_force", "depth",
+                                                    "area",  "pressure",     "count"};
+    const int f = static_cast<int>(std::find(fields.begin(), fields.end(), field) - fields.begin());
+    if (f == static_cast<int>(fields.size()))
+      throw Error("sim:log: '" + name + "': unknown contact field '" + field +
+                  "' (known: force, normal_force, depth, area, pressure, count)");
+    Signal s;
+    s.columns = {name};
+    s.fill = [part, f](const Simulation& sim, double* o) {
+      const PartContact c = SumPartContacts(sim.Contacts(), part);
+      const double values[] = {c.f_W.norm(), c.normal_force, c.depth, c.area,
+                               c.area > 0 ? c.normal_force / c.area : 0.0,
+                               static_cast<double>(c.count)};
+      o[0] = values[f];
+    };
+    return s;
+  };
+  return p;
+}
+
+}  // namespace clampsim::sim

@@ -1,0 +1,189 @@
+#include "sim/scene_assembly.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "common/error.h"
+#include "robot/robot_internal.h"
+
+namespace clampsim::sim {
+namespace {
+
+class ExternalPointForces : public SimTK::Force::Custom::Implementation {
+ public:
+  ExternalPointForces(const SimTK::SimbodyMatterSubsystem& matter,
+                      const std::vector<ExternalPointForce>* forces)
+      : matter_(matter), forces_(forces) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
+    for (const ExternalPointForce& f : *forces_)
+      matter_.getMobilizedBody(f.body).applyForceToBodyPoint(s, f.p_B, f.f_G, body_forces);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  const SimTK::SimbodyMatterSubsystem& matter_;
+  const std::vector<ExternalPointForce>* forces_;
+};
+
+}  // namespace
+
+SceneAssembly::SceneAssembly(const Eigen::Vector3d& gravity_W) : gravity_W_(gravity_W) {
+  SimTK::Force::Custom(forces_, new ExternalPointForces(matter_, &external_));
+  SimTK::Force::Gravity(forces_, matter_, SimTK::Vec3(gravity_W.x(), gravity_W.y(), gravity_W.z()));
+}
+
+void SceneAssembly::AddRobot(const robot::RobotDescription& description,
+                             const robot::DriveParams& drive, const robot::RobotOptions& options) {
+  if (robot_) throw Error("sim:robot: this simulation already has a robot (one per simulation)");
+  if (built_) throw Error("sim:robot: add the robot before setting state or running");
+  robot_ = std::make_unique<robot::Robot>(description, drive, options, &system_, &matter_, &forces_);
+  model_ = std::make_unique<robot::RigidModel>(description, drive, options.X_WB, gravity_W_);
+}
+
+const robot::Robot& SceneAssembly::robot() const {
+  if (!robot_) throw Error("the simulation has no robot yet: call sim:robot(urdf) first");
+  return *robot_;
+}
+
+const robot::RigidModel& SceneAssembly::model() const {
+  robot();
+  return *model_;
+}
+
+void SceneAssembly::AddEnvironmentPart(const contact::EnvironmentPart& part) {
+  if (built_) throw Error("sim:environment: add the environment before setting state or running");
+  part.material.Validate("environment part '" + part.name + "'");
+  for (const auto& p : parts_)
+    if (p.name == part.name) throw Error("sim:environment: two parts are named '" + part.name + "'");
+  parts_.push_back(part);
+}
+
+void SceneAssembly::SetContactOptions(const contact::ContactOptions& options) {
+  if (built_) throw Error("contact options must be set before setting state or running");
+  options.robot_material.Validate("robot contact material");
+  contact_options_ = options;
+}
+
+void SceneAssembly::AddBodyPart(const BodyPartSpec& spec) {
+  if (built_) throw Error("sim:bodypart: add body parts before setting state or running");
+  for (const auto& p : parts_)
+    if (p.name == spec.name) throw Error("sim:bodypart: '" + spec.name + "' is already a part");
+  for (const auto& b : body_parts_)
+    if (b.name == spec.name) throw Error("sim:bodypart: two body parts are named '" + spec.name + "'");
+  if (!(spec.mount_stiffness > 0))
+    throw Error("sim:bodypart '" + spec.name + "': mount stiffness must be > 0 N/m");
+  SprungPart sprung;
+  if (!spec.fixed) {
+    const double m = spec.region.m_eff;
+    // Inertia of a solid sphere of 5 cm radius: the part does not rotate on its mount anyway.
+    SimTK::Body::Rigid body(SimTK::MassProperties(m, SimTK::Vec3(0),
+                                                  SimTK::UnitInertia::sphere(0.05) * m));
+    sprung.body = SimTK::MobilizedBody::Translation(
+        matter_.updGround(), robot::internal::ToTransform(spec.X_WP), body, SimTK::Transform());
+    const double damping =
+        spec.mount_damping >= 0 ? spec.mount_damping : 2 * std::sqrt(spec.mount_stiffness * m);
+    for (int i = 0; i < 3; ++i) {
+      sprung.springs.emplace_back(forces_, sprung.body, SimTK::MobilizerQIndex(i),
+                                  spec.mount_stiffness, 0.0);
+      SimTK::Force::MobilityLinearDamper(forces_, sprung.body, SimTK::MobilizerUIndex(i), damping);
+    }
+    // The person carries the part's weight: the mount holds it at its rest pose.
+    const Eigen::Vector3d lift = -m * gravity_W_;
+    SimTK::Force::ConstantForce(forces_, sprung.body, SimTK::Vec3(0),
+                                SimTK::Vec3(lift.x(), lift.y(), lift.z()));
+  }
+  sprung_.push_back(sprung);
+  body_parts_.push_back(spec);
+}
+
+void SceneAssembly::AddZone(const scene::Zone& zone, const scene::BodyPartDatabase& db) {
+  for (const auto& z : zones_)
+    if (z.name == zone.name) throw Error("sim:zone: two zones are named '" + zone.name + "'");
+  if (!(zone.size.minCoeff() > 0)) throw Error("sim:zone '" + zone.name + "': size must be positive");
+  scene::ResolveZone(zone, db);  // checks the items
+  zones_.push_back(zone);
+  zone_db_ = db;
+}
+
+void SceneAssembly::AddExternalForce(int link, const Eigen::Vector3d& p_L,
+                                     const Eigen::Vector3d& f_W) {
+  const robot::Robot& r = robot();
+  if (link < 0 || link >= static_cast<int>(r.description().links.size()))
+    throw Error("external force: link index " + std::to_string(link) + " out of range");
+  if (!p_L.allFinite() || !f_W.allFinite())
+    throw Error("external force: the point and the force must be finite");
+  // Held outside the State: the loop re-initializes the integrator at every step anyway.
+  const robot::internal::LinkFrame& frame = robot::internal::GetLinkFrame(r, link);
+  const SimTK::Vec3 p_B = frame.X_BL * SimTK::Vec3(p_L.x(), p_L.y(), p_L.z());
+  external_.push_back({frame.body, p_B, SimTK::Vec3(f_W.x(), f_W.y(), f_W.z())});
+}
+
+void SceneAssembly::Build() {
+  if (built_) return;
+  if (robot_ && (!parts_.empty() || !body_parts_.empty())) {
+    std::vector<contact::BodyPartGeometry> geometry;
+    for (size_t i = 0; i < body_parts_.size(); ++i) {
+      const BodyPartSpec& b = body_parts_[i];
+      contact::BodyPartGeometry g;
+      g.name = b.name;
+      g.shape = b.item.shape;
+      g.body = b.fixed ? 0 : static_cast<int>(sprung_[i].body.getMobilizedBodyIndex());
+      g.X_BG = b.fixed ? b.X_WP : Eigen::Isometry3d::Identity();
+      // Clamped between two rigid surfaces, a part with faces of 2 k_eff deforms as
+      // ISO/TS 15066's effective spring k_eff.
+      g.material.stiffness = 2 * b.region.k_eff;
+      g.material.dissipation = b.dissipation;
+      g.material.friction = b.friction;
+      geometry.push_back(g);
+    }
+    contact_ = std::make_unique<contact::ContactModel>(*robot_, parts_, geometry, contact_options_,
+                                                       matter_, &forces_);
+  }
+  default_state_ = system_.realizeTopology();
+  built_ = true;
+  system_.realizeModel(default_state_);
+  if (robot_) {
+    // Start at rest at q = 0 with gravity preloaded springs until the script says otherwise.
+    const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(robot_->num_dofs());
+    robot_->SetConfiguration(&default_state_, q0, q0, model_->CalcGravityTorques(q0));
+  }
+}
+
+int SceneAssembly::FindBodyPart(const std::string& name) const {
+  std::string known;
+  for (size_t i = 0; i < body_parts_.size(); ++i) {
+    if (body_parts_[i].name == name) return static_cast<int>(i);
+    known += (known.empty() ? "" : ", ") + body_parts_[i].name;
+  }
+  throw Error("no body part named '" + name + "' (known: " + (known.empty() ? "none" : known) + ")");
+}
+
+Eigen::Vector3d SceneAssembly::BodyPartPosition(const SimTK::State& s, int i) const {
+  if (body_parts_[i].fixed || !built_) return body_parts_[i].X_WP.translation();
+  system_.realize(s, SimTK::Stage::Position);
+  const SimTK::Vec3 p = sprung_[i].body.getBodyOriginLocation(s);
+  return Eigen::Vector3d(p[0], p[1], p[2]);
+}
+
+void SceneAssembly::SetBodyPartRest(SimTK::State* s, int i, const Eigen::Vector3d& p_W) const {
+  if (body_parts_[i].fixed)
+    throw Error("body part '" + body_parts_[i].name + "' is fixed: it has no rest pose");
+  // The mount springs pull toward q0, the rest position in the initial rest frame.
+  const Eigen::Vector3d q0 = body_parts_[i].X_WP.inverse() * p_W;
+  for (int k = 0; k < 3; ++k) sprung_[i].springs[k].setQZero(*s, q0(k));
+}
+
+void SceneAssembly::CheckInitialOverlaps(const std::vector<contact::PairReport>& contacts) const {
+  for (const contact::PairReport& r : contacts) {
+    for (const BodyPartSpec& b : body_parts_) {
+      if (r.link != b.name || r.depth <= b.overlap_tolerance) continue;
+      std::ostringstream msg;
+      msg << "body part '" << b.name << "' overlaps '" << r.part << "' by " << r.depth * 1e3
+          << " mm at the start (tolerance " << b.overlap_tolerance * 1e3 << " mm): move it out";
+      throw Error(msg.str());
+    }
+  }
+}
+
+}  // namespace clampsim::sim

@@ -1,0 +1,91 @@
+#pragma once
+// Scene assembly: the Simbody system and what is placed in it before a run (the robot, the
+// environment parts, the body parts on their mounts, the collaborative zones, scripted
+// external forces), and the contact model over all of them. Internal to engine/sim: the
+// Simulation owns one and runs the control loop over it (see README.md).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <Simbody.h>
+
+#include "contact/contact_model.h"
+#include "robot/rigid_model.h"
+#include "robot/robot.h"
+#include "scene/body_parts.h"
+#include "sim/simulation.h"
+
+namespace clampsim::sim {
+
+// Point forces fixed in a body, f_G in Ground, at a station p_B of the body: evaluated at every
+// integrator stage, so the point moves with the body.
+struct ExternalPointForce {
+  SimTK::MobilizedBodyIndex body;
+  SimTK::Vec3 p_B, f_G;
+};
+
+class SceneAssembly {
+ public:
+  explicit SceneAssembly(const Eigen::Vector3d& gravity_W);
+  SceneAssembly(const SceneAssembly&) = delete;
+  SceneAssembly& operator=(const SceneAssembly&) = delete;
+
+  // Placement, before Build().
+  void AddRobot(const robot::RobotDescription& robot, const robot::DriveParams& drive,
+                const robot::RobotOptions& options);
+  void AddEnvironmentPart(const contact::EnvironmentPart& part);
+  void SetContactOptions(const contact::ContactOptions& options);
+  void AddBodyPart(const BodyPartSpec& spec);
+  void AddZone(const scene::Zone& zone, const scene::BodyPartDatabase& db);
+  // Scripted pushes on a robot link; allowed at any time (they live outside the State).
+  void AddExternalForce(int link, const Eigen::Vector3d& p_L, const Eigen::Vector3d& f_W);
+  void ClearExternalForces() { external_.clear(); }
+
+  // Realizes the topology, builds the contact model, and sets the default state (the robot at
+  // rest at q = 0 with gravity-preloaded springs). Later calls do nothing.
+  void Build();
+  bool built() const { return built_; }
+  const SimTK::State& default_state() const { return default_state_; }
+  SimTK::State& upd_default_state() { return default_state_; }
+
+  bool has_robot() const { return robot_ != nullptr; }
+  const robot::Robot& robot() const;  // throws Error when there is none
+  const robot::RigidModel& model() const;
+  const contact::ContactModel* contact() const { return contact_.get(); }
+  const std::vector<contact::EnvironmentPart>& environment() const { return parts_; }
+  const std::vector<BodyPartSpec>& body_parts() const { return body_parts_; }
+  const std::vector<scene::Zone>& zones() const { return zones_; }
+  const scene::BodyPartDatabase& zone_db() const { return zone_db_; }
+  const SimTK::MultibodySystem& system() const { return system_; }
+
+  int FindBodyPart(const std::string& name) const;  // throws Error listing the names
+  Eigen::Vector3d BodyPartPosition(const SimTK::State& s, int part) const;  // p_WP
+  void SetBodyPartRest(SimTK::State* s, int part, const Eigen::Vector3d& p_W) const;
+  // Throws Error naming the body part when one overlaps a part by more than its tolerance.
+  void CheckInitialOverlaps(const std::vector<contact::PairReport>& contacts) const;
+
+ private:
+  struct SprungPart {
+    SimTK::MobilizedBody::Translation body;
+    std::vector<SimTK::Force::MobilityLinearSpring> springs;  // x, y, z of the rest frame
+  };
+  Eigen::Vector3d gravity_W_;
+  SimTK::MultibodySystem system_;
+  SimTK::SimbodyMatterSubsystem matter_{system_};
+  SimTK::GeneralForceSubsystem forces_{system_};
+  std::vector<ExternalPointForce> external_;
+  SimTK::State default_state_;
+  bool built_ = false;
+  std::unique_ptr<robot::Robot> robot_;
+  std::unique_ptr<robot::RigidModel> model_;
+  std::vector<contact::EnvironmentPart> parts_;
+  contact::ContactOptions contact_options_;
+  std::unique_ptr<contact::ContactModel> contact_;
+  std::vector<BodyPartSpec> body_parts_;
+  std::vector<SprungPart> sprung_;  // parallel to body_parts_; empty body if fixed
+  std::vector<scene::Zone> zones_;
+  scene::BodyPartDatabase zone_db_;
+};
+
+}  // namespace clampsim::sim

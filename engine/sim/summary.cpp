@@ -1,0 +1,119 @@
+#include "sim/summary.h"
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "sim/csv_log.h"
+#include "sim/simulation.h"
+
+namespace clampsim::sim {
+namespace {
+
+nlohmann::json ToJson(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
+}
+
+nlohmann::ordered_json ClampMonitorJson(const Simulation& sim) {
+  const ClampMonitor& m = *sim.clamp_monitor();
+  nlohmann::ordered_json links = nlohmann::ordered_json::object();
+  const robot::RobotDescription& d = sim.robot().description();
+  for (size_t l = 0; l < m.links().size(); ++l)
+    if (m.links()[l].monitored) links[d.links[l].name] = m.danger_steps()[l];
+  return {{"distance", m.options().distance},
+          {"depth", m.options().tree.depth},
+          {"steps", m.steps()},
+          {"time_us_mean", m.time_us_mean()},
+          {"time_us_max", m.time_us_max()},
+          {"checks_mean", m.checks_mean()},
+          {"trees", m.num_trees()},
+          {"trees_from_cache", m.trees_from_cache()},
+          {"tree_load_s", m.tree_load_s()},
+          {"danger_steps", links}};
+}
+
+}  // namespace
+
+const char* RunStatusName(RunStatus status) {
+  switch (status) {
+    case RunStatus::kNotRun: return "not_run";
+    case RunStatus::kRunning: return "running";
+    case RunStatus::kCompleted: return "completed";
+    case RunStatus::kStopped: return "stopped";
+    case RunStatus::kDiverged: return "diverged";
+    case RunStatus::kError: return "error";
+  }
+  return "unknown";
+}
+
+void WriteSummary(const Simulation& sim) {
+  const SimulationOptions& o = sim.options();
+  if (o.out_dir.empty()) return;
+  nlohmann::ordered_json j;
+  j["script"] = o.script;
+  j["status"] = RunStatusName(sim.status());
+  j["reason"] = sim.stop_reason();
+  j["parameters"] = o.parameters;
+  j["seed"] = o.seed;
+  j["dt"] = o.dt;
+  j["duration"] = o.duration;
+  j["t_end"] = sim.time();
+  j["steps"] = sim.step_count();
+  j["wall_time_s"] = sim.wall_time();
+  j["rtf"] = sim.wall_time() > 0 ? sim.time() / sim.wall_time() : 0.0;
+  j["integrator"] = {{"method", o.integrator},
+                     {"accuracy", o.accuracy},
+                     {"max_step", o.max_step > 0 ? o.max_step : o.dt},
+                     {"steps", sim.integrator_steps()}};
+  if (sim.has_robot()) {
+    const robot::Robot& r = sim.robot();
+    j["robot"] = {{"name", r.description().name},
+                  {"urdf", r.description().urdf_path},
+                  {"joints", r.flexible() ? "flexible" : "rigid"},
+                  {"friction", r.options().friction}};
+    if (sim.started()) {
+      j["final"] = {{"q", ToJson(sim.q())},
+                    {"qdot", ToJson(sim.qdot())},
+                    {"theta", ToJson(sim.theta())},
+                    {"tau_J", ToJson(sim.tau_J())}};
+    }
+  }
+  j["results"] = sim.results();
+  if (sim.clamp_monitor()) j["clamp_monitor"] = ClampMonitorJson(sim);
+  if (!sim.body_parts().empty()) j["iso_ts_15066"] = report::ToJson(sim.iso_report());
+  if (!sim.log_path().empty()) j["log"] = sim.log_path();
+  j["warnings"] = sim.warnings();
+  WriteFileAtomic((std::filesystem::path(o.out_dir) / "summary.json").string(), j.dump(2) + "\n");
+}
+
+std::string WriteTable(const std::string& out_dir, const std::string& name,
+                       const std::vector<std::string>& columns,
+                       const std::vector<std::vector<double>>& rows) {
+  if (name.empty() || name.find('/') != std::string::npos || name.find("..") != std::string::npos)
+    throw Error("sim:write_csv: '" + name + "' must be a plain file name inside the output folder");
+  if (out_dir.empty()) throw Error("sim:write_csv: the simulation has no output folder");
+  for (size_t r = 0; r < rows.size(); ++r) {
+    if (rows[r].size() != columns.size())
+      throw Error("sim:write_csv '" + name + "': row " + std::to_string(r + 1) + " has " +
+                  std::to_string(rows[r].size()) + " values for " +
+                  std::to_string(columns.size()) + " columns");
+  }
+  std::filesystem::create_directories(out_dir);
+  const std::string path = (std::filesystem::path(out_dir) / name).string();
+  // Written beside the target and renamed, so a reader never sees half a table.
+  const std::string tmp = path + ".tmp";
+  {
+    CsvLog table;
+    table.Open(tmp, columns);
+    for (const auto& row : rows) table.Row(row);
+    table.Close();
+  }
+  std::filesystem::rename(tmp, path);
+  return path;
+}
+
+}  // namespace clampsim::sim
