@@ -1,6 +1,8 @@
 #pragma once
-// The one exception type for bad input (files, parameters, scripts). Its message names the file,
-// line or parameter and what was expected, so the CLI can print it as is.
+// Errors in three tiers (as Drake's): `Error` for bad input (files, parameters, scripts), whose
+// message names the file, line or parameter and what was expected, so the CLI can print it as
+// is; `InternalError` for a broken invariant of the engine itself, always checked, whose message
+// prints the values involved (a bug to report, not a user mistake); plain asserts in hot loops.
 #include <stdexcept>
 #include <string>
 
@@ -10,5 +12,16 @@ class Error : public std::runtime_error {
  public:
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
+
+class InternalError : public std::logic_error {
+ public:
+  explicit InternalError(const std::string& message)
+      : std::logic_error("internal error (please report): " + message) {}
+};
+
+// Throws InternalError with `what` (which should print the values involved) unless `condition`.
+inline void Demand(bool condition, const std::string& what) {
+  if (!condition) throw InternalError(what);
+}
 
 }  // namespace clampsim

@@ -91,23 +91,6 @@ Eigen::MatrixXd CalcDampedLambda(const Eigen::MatrixXd& J, const Eigen::MatrixXd
   return eig.eigenvectors() * s_inv.asDiagonal() * eig.eigenvectors().transpose();
 }
 
-ContactPoint FurthestForwardPoint(const robot::RigidModel& model, const std::vector<LinkPoints>& points,
-                                  const Eigen::VectorXd& q, const Eigen::Vector3d& direction_W) {
-  ContactPoint best;
-  double best_ahead = -std::numeric_limits<double>::infinity();
-  for (const LinkPoints& set : points) {
-    const Eigen::Isometry3d X_WL = model.CalcLinkPose(set.link, q);
-    for (const Eigen::Vector3d& p_L : set.p_L) {
-      const double ahead = direction_W.dot(X_WL * p_L);
-      if (ahead > best_ahead) {
-        best_ahead = ahead;
-        best = {set.link, p_L};
-      }
-    }
-  }
-  return best;
-}
-
 CartesianController::CartesianController(const CartesianParams& params,
                                          const robot::RigidModel& model, const Eigen::VectorXd& q0)
     : params_(params),
@@ -182,9 +165,17 @@ void CartesianController::SetForceLimit(double f_max, bool clamping) {
   f_max_ = (clamping_possible_ || clamping_contact_) ? f_max_source_ : params_.f_max_free;
 }
 
-void CartesianController::OnClampMonitor(bool clamping_possible, double f_max) {
-  const bool use_zone = params_.zone_f_max && f_max > 0;
-  SetForceLimit(use_zone ? f_max : params_.f_max_clamp, clamping_possible);
+void CartesianController::ApplyClampVerdict(const ClampVerdict& verdict) {
+  const bool use_zone = params_.zone_f_max && verdict.f_max > 0;
+  SetForceLimit(use_zone ? verdict.f_max : params_.f_max_clamp, verdict.clamping_possible);
+}
+
+ContactHintSource CartesianController::contact_hint_source() const {
+  switch (contact_point_.method) {
+    case ContactPointMethod::kGroundTruth: return ContactHintSource::kGroundTruth;
+    case ContactPointMethod::kObbCentre: return ContactHintSource::kObbCentre;
+    default: return ContactHintSource::kNone;
+  }
 }
 
 void CartesianController::SetSensorDelay(int steps) {
@@ -211,8 +202,10 @@ void CartesianController::StartTarget(int index, double t, const Eigen::Vector3d
   direction_ = std::make_unique<PrincipalDirection>(d, 3);
 }
 
-Eigen::VectorXd CartesianController::CalcTorque(const JointSensors& sensors_now,
+Eigen::VectorXd CartesianController::CalcTorque(const ControlInput& input,
                                                 const robot::RigidModel& plant_model) {
+  if (input.clamp) ApplyClampVerdict(*input.clamp);
+  const JointSensors& sensors_now = input.sensors;
   const robot::RigidModel& model = own_model_ ? *own_model_ : plant_model;
   const double dt = params_.dt;
   // Sensor delay: the controller sees the sample of `delay_steps_` steps ago.
@@ -251,8 +244,21 @@ Eigen::VectorXd CartesianController::CalcTorque(const JointSensors& sensors_now,
 
   // 2. (tau_ext, contact point) => f_c (2.78), contact flag.
   ContactPoint point{params_.link, params_.p_LE};
-  if (contact_source_) {
-    if (std::optional<ContactPoint> c = contact_source_(*sensors, -e0_W_.normalized())) point = *c;
+  switch (contact_point_.method) {
+    case ContactPointMethod::kFlange: break;
+    case ContactPointMethod::kGroundTruth:
+      if (input.contact_hint) point = *input.contact_hint;
+      break;
+    case ContactPointMethod::kObbCentre:
+      // While the link is not flagged (at rest the velocity early-outs clear it) the last
+      // centre is held; before the first flag: the end-effector point.
+      if (input.contact_hint) held_hint_ = input.contact_hint;
+      if (held_hint_) point = *held_hint_;
+      break;
+    case ContactPointMethod::kForward:
+      point = FurthestForwardPoint(model, contact_point_.surface, q, -e0_W_.normalized());
+      break;
+    case ContactPointMethod::kFixed: point = contact_point_.fixed; break;
   }
   const Eigen::MatrixXd J_point = model.CalcJacobian(point.link, point.p_L, q);
   f_c_W_ = CalcContactForce(J_point.topRows(3), tau_ext, params_.jc_damping);

@@ -79,27 +79,6 @@ struct CartesianTarget {
   double duration = std::numeric_limits<double>::infinity();  // s held before the next
 };
 
-// A contact point on a link, p_L in the link frame.
-struct ContactPoint {
-  int link = -1;
-  Eigen::Vector3d p_L = Eigen::Vector3d::Zero();
-};
-// Where the contact is (ground truth, a heuristic), given the sensors and the direction the
-// controlled point moves in for its current target (unit, W: toward the target from where the
-// motion began); nullopt: none known, the end-effector is used.
-using ContactPointSource =
-    std::function<std::optional<ContactPoint>(const JointSensors&, const Eigen::Vector3d&)>;
-
-// Surface points of links (in their link frames), e.g. the end-effector's mesh vertices.
-struct LinkPoints {
-  int link = -1;
-  std::vector<Eigen::Vector3d> p_L;
-};
-// The thesis' heuristic of Fig. 3.33: the point lying furthest forward in the direction of motion
-// (largest direction_W . p_W) among the given points at configuration q.
-ContactPoint FurthestForwardPoint(const robot::RigidModel& model, const std::vector<LinkPoints>& points,
-                                  const Eigen::VectorXd& q, const Eigen::Vector3d& direction_W);
-
 class CartesianController final : public JointController {
  public:
   // q0: the configuration at the start (first target = its end-effector pose, null-space
@@ -108,18 +87,21 @@ class CartesianController final : public JointController {
                       const Eigen::VectorXd& q0);
 
   std::string name() const override;
-  Eigen::VectorXd CalcTorque(const JointSensors& sensors, const robot::RigidModel& model) override;
+  Eigen::VectorXd CalcTorque(const ControlInput& input, const robot::RigidModel& model) override;
+  ContactHintSource contact_hint_source() const override;
+  int contact_hint_link() const override { return contact_point_.tree_link; }
   std::vector<std::pair<std::string, int>> SignalList() const override;
   Eigen::VectorXd SignalValue(const std::string& name) const override;
 
   // Poses visited in turn from t_now, each for its duration; with `loop` the list repeats.
   // Throws clampsim::Error for an empty list or a target beyond the arm's reach.
   void SetTargets(const std::vector<CartesianTarget>& targets, bool loop, double t_now);
-  // The clamping source (clamp monitor, or a script): whether clamping is possible now and the
-  // active zone's f_max, N (used while clamping is possible).
+  // The clamping source of a run without a clamp monitor (a script): whether clamping is
+  // possible now and the active zone's f_max, N (used while clamping is possible). With a
+  // monitor, its verdict in each step's input sets both instead (see ApplyClampVerdict).
   void SetForceLimit(double f_max, bool clamping);
-  void OnClampMonitor(bool clamping_possible, double f_max) override;
-  void SetContactPointSource(ContactPointSource source) { contact_source_ = std::move(source); }
+  // Where the contact point comes from (contact_point.h); the end-effector point by default.
+  void SetContactPoint(ContactPointSpec spec) { contact_point_ = std::move(spec); }
   // A model that differs from the plant (scaled masses, ...); it replaces the model the
   // simulation passes in.
   void SetOwnModel(std::unique_ptr<robot::RigidModel> model) { own_model_ = std::move(model); }
@@ -136,11 +118,14 @@ class CartesianController final : public JointController {
 
  private:
   void StartTarget(int index, double t, const Eigen::Vector3d& p_WE);
+  // The monitor's verdict => clamping possible, f_max (the zone's, or f_max_clamp).
+  void ApplyClampVerdict(const ClampVerdict& verdict);
 
   CartesianParams params_;
   MomentumObserver observer_;
   std::unique_ptr<robot::RigidModel> own_model_;
-  ContactPointSource contact_source_;
+  ContactPointSpec contact_point_;
+  std::optional<ContactPoint> held_hint_;  // kObbCentre: the last centre while unflagged
   Eigen::VectorXd q_null_;
   Eigen::Vector3d p_shoulder_W_;
   double reach_ = 0;

@@ -53,8 +53,9 @@ PdGravityController::PdGravityController(const Eigen::VectorXd& q_d, const Eigen
                                          const Eigen::VectorXd& kd)
     : JointTargetController(q_d), kp_(kp), kd_(kd) {}
 
-Eigen::VectorXd PdGravityController::CalcTorque(const JointSensors& s,
+Eigen::VectorXd PdGravityController::CalcTorque(const ControlInput& input,
                                                 const robot::RigidModel& model) {
+  const JointSensors& s = input.sensors;
   return kp_.cwiseProduct(target(s.t) - s.q) + kd_.cwiseProduct(target_rate(s.t) - s.qdot) +
          model.CalcGravityTorques(s.q);
 }
@@ -64,8 +65,9 @@ JointImpedanceController::JointImpedanceController(const Eigen::VectorXd& q_d,
                                                    const Eigen::VectorXd& damping_ratio)
     : JointTargetController(q_d), stiffness_(stiffness), damping_ratio_(damping_ratio) {}
 
-Eigen::VectorXd JointImpedanceController::CalcTorque(const JointSensors& s,
+Eigen::VectorXd JointImpedanceController::CalcTorque(const ControlInput& input,
                                                      const robot::RigidModel& model) {
+  const JointSensors& s = input.sensors;
   const Eigen::VectorXd mbar_diag = model.CalcMbar(s.q).diagonal();
   const Eigen::VectorXd damping =
       2 * damping_ratio_.cwiseProduct(stiffness_.cwiseProduct(mbar_diag).cwiseSqrt());

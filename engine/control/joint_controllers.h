@@ -4,12 +4,14 @@
 // torque tau_d, which the robot's internal torque loop then realises (thesis 2.12-2.13).
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "control/contact_point.h"
 #include "robot/rigid_model.h"
 
 namespace clampsim::control {
@@ -21,12 +23,35 @@ struct JointSensors {
   Eigen::VectorXd tau_J;     // joint torque sensors, Nm
 };
 
+// What the clamp monitor concluded this step (thesis Sec. 2.2.7): whether clamping is possible
+// now, and the smallest f_max (N) of the flagged links' zones (0 when none is flagged).
+struct ClampVerdict {
+  bool clamping_possible = false;
+  double f_max = 0;
+};
+
+// A contact point the simulation can supply each step, when the controller declares it wants
+// one (JointController::contact_hint_source).
+enum class ContactHintSource {
+  kNone,
+  kGroundTruth,  // the touching pair with the largest normal force on a robot link
+  kObbCentre,    // the centre of the clamp monitor's dangerous leaf OBB of a link
+};
+
+// Everything a controller is given in one control step; it reads nothing else of the
+// simulation.
+struct ControlInput {
+  JointSensors sensors;
+  std::optional<ClampVerdict> clamp;         // with a clamp monitor in the run
+  std::optional<ContactPoint> contact_hint;  // from the declared source, when it knows one
+};
+
 class JointController {
  public:
   virtual ~JointController() = default;
   virtual std::string name() const = 0;
-  // (sensors, model) => tau_d
-  virtual Eigen::VectorXd CalcTorque(const JointSensors& sensors,
+  // (sensors, clamp verdict, contact hint, model) => tau_d
+  virtual Eigen::VectorXd CalcTorque(const ControlInput& input,
                                      const robot::RigidModel& model) = 0;
   // Joint target q_d(t) and its rate; controllers without one return empty vectors.
   virtual Eigen::VectorXd target(double /*t*/) const { return {}; }
@@ -35,10 +60,10 @@ class JointController {
   // from the last CalcTorque (empty for an unknown name).
   virtual std::vector<std::pair<std::string, int>> SignalList() const { return {}; }
   virtual Eigen::VectorXd SignalValue(const std::string& /*name*/) const { return {}; }
-  // With a clamp monitor, the simulation tells the controller its verdict every step before
-  // CalcTorque: whether a clamping is possible now, and the smallest f_max (N) of the flagged
-  // links' zones (0 when none is flagged).
-  virtual void OnClampMonitor(bool /*clamping_possible*/, double /*f_max*/) {}
+  // The contact hint this controller wants in its input, and for kObbCentre the link whose
+  // tree is read.
+  virtual ContactHintSource contact_hint_source() const { return ContactHintSource::kNone; }
+  virtual int contact_hint_link() const { return -1; }
 };
 
 // A controller that follows joint targets: a new target is reached by a quintic (minimum-jerk)
@@ -64,7 +89,7 @@ class PdGravityController final : public JointTargetController {
   PdGravityController(const Eigen::VectorXd& q_d, const Eigen::VectorXd& kp,
                       const Eigen::VectorXd& kd);
   std::string name() const override { return "pd_gravity"; }
-  Eigen::VectorXd CalcTorque(const JointSensors& s, const robot::RigidModel& model) override;
+  Eigen::VectorXd CalcTorque(const ControlInput& input, const robot::RigidModel& model) override;
 
  private:
   Eigen::VectorXd kp_, kd_;
@@ -79,7 +104,7 @@ class JointImpedanceController final : public JointTargetController {
   JointImpedanceController(const Eigen::VectorXd& q_d, const Eigen::VectorXd& stiffness,
                            const Eigen::VectorXd& damping_ratio);
   std::string name() const override { return "joint_impedance"; }
-  Eigen::VectorXd CalcTorque(const JointSensors& s, const robot::RigidModel& model) override;
+  Eigen::VectorXd CalcTorque(const ControlInput& input, const robot::RigidModel& model) override;
 
  private:
   Eigen::VectorXd stiffness_, damping_ratio_;
@@ -91,8 +116,8 @@ class FunctionController final : public JointController {
   using Function = std::function<Eigen::VectorXd(const JointSensors&)>;
   FunctionController(std::string name, Function fn) : name_(std::move(name)), fn_(std::move(fn)) {}
   std::string name() const override { return name_; }
-  Eigen::VectorXd CalcTorque(const JointSensors& s, const robot::RigidModel&) override {
-    return fn_(s);
+  Eigen::VectorXd CalcTorque(const ControlInput& input, const robot::RigidModel&) override {
+    return fn_(input.sensors);
   }
 
  private:

@@ -7,11 +7,9 @@
 #include <optional>
 
 #include "control/cartesian_controller.h"
-#include "geometry/mesh.h"
 #include "lua/bindings.h"
 #include "lua/lua_util.h"
 #include "lua/scene_files.h"
-#include "sim/clamp_monitor.h"
 
 namespace clampsim::lua {
 namespace {
@@ -31,22 +29,6 @@ sim::Simulation& ControllerSim(lua_State* L) {
 Eigen::Vector3d Vec3Field(lua_State* L, int t, const char* key, const Eigen::Vector3d& fallback,
                           const std::string& ctx) {
   return OptVectorField(L, t, key, 3, fallback, ctx);
-}
-
-// The point furthest in contact now: the touching pair with the largest normal force on a
-// robot link, as a point on that link (ground truth from the contact module).
-std::optional<control::ContactPoint> GroundTruthPoint(const sim::Simulation& sim) {
-  const robot::RobotDescription& d = sim.robot().description();
-  const contact::PairReport* best = nullptr;
-  const std::vector<contact::PairReport> contacts = sim.Contacts();
-  for (const contact::PairReport& r : contacts) {
-    if (d.FindLink(r.link) < 0) continue;
-    if (!best || r.normal_force > best->normal_force) best = &r;
-  }
-  if (!best) return std::nullopt;
-  const int link = d.FindLink(best->link);
-  const Eigen::Isometry3d X_WL = sim.model().CalcLinkPose(link, sim.q());
-  return control::ContactPoint{link, X_WL.inverse() * best->p_WC};
 }
 
 }  // namespace
@@ -94,78 +76,19 @@ std::unique_ptr<control::JointController> MakeCartesianController(lua_State* L, 
   p.dt = sim.options().dt;
   auto controller = std::make_unique<control::CartesianController>(p, sim.model(), sim.q());
 
-  // Where the contact is: "flange" (the end-effector point), "ground_truth" (contact module),
-  // or a fixed point {link = name, p_L = {x, y, z}}.
+  // Where the contact is (control/contact_point.h): a method name, or a fixed point
+  // {link = name, p_L = {x, y, z}}.
   const int type = lua_getfield(L, 3, "contact_point");
   if (type == LUA_TSTRING) {
-    const std::string method = lua_tostring(L, -1);
-    if (method == "ground_truth") {
-      const sim::Simulation* s = &sim;
-      controller->SetContactPointSource(
-          [s](const control::JointSensors&, const Eigen::Vector3d&) { return GroundTruthPoint(*s); });
-    } else if (method == "forward") {
-      // Fig. 3.33: the end-effector's surface point furthest forward in the direction of motion.
-      // Surface: the collision meshes' vertices of the end-effector link, or of the nearest
-      // link above it that has collision meshes (the Panda's flange link has none).
-      std::vector<control::LinkPoints> points;
-      for (int link = p.link; link >= 0 && points.empty();) {
-        control::LinkPoints set{link, {}};
-        for (const robot::CollisionShapeDescription& c : d.links[link].collisions) {
-          if (c.kind != robot::CollisionShapeDescription::Kind::kMesh) continue;
-          for (const Eigen::Vector3d& v : geometry::LoadMesh(c.mesh_path).vertices) set.p_L.push_back(c.X_LG * v);
-        }
-        if (!set.p_L.empty()) points.push_back(set);
-        link = d.parent_link(link);
-      }
-      if (points.empty()) throw Error(ctx + ": contact_point 'forward': the end-effector has no collision mesh");
-      const robot::RigidModel* model = &sim.model();
-      controller->SetContactPointSource(
-          [points, model](const control::JointSensors& s, const Eigen::Vector3d& direction_W) {
-            return control::FurthestForwardPoint(*model, points, s.q, direction_W);
-          });
-    } else if (method == "obb_centre") {
-      // Fig. 3.30: the centre of the end-effector tree's OBB nearest the environment, taken as
-      // the leaf of the clamp monitor's dangerous pair (this step's evaluation, measured q) of
-      // the end-effector link or the nearest link above it with collision meshes. While that
-      // link is not flagged (at rest the velocity early-outs clear it) the last such point is
-      // held; before the first flag, or without a monitor: none (the end-effector point).
-      int tree_link = p.link;
-      auto has_mesh = [&](int link) {
-        for (const robot::CollisionShapeDescription& c : d.links[link].collisions)
-          if (c.kind == robot::CollisionShapeDescription::Kind::kMesh) return true;
-        return false;
-      };
-      while (tree_link >= 0 && !has_mesh(tree_link)) tree_link = d.parent_link(tree_link);
-      if (tree_link < 0) throw Error(ctx + ": contact_point 'obb_centre': the end-effector has no collision mesh");
-      const sim::Simulation* s = &sim;
-      const robot::RigidModel* model = &sim.model();
-      const std::string tree_name = d.links[tree_link].name;
-      auto last = std::make_shared<std::optional<control::ContactPoint>>();
-      controller->SetContactPointSource(
-          [s, model, tree_link, tree_name, last](const control::JointSensors& sensors,
-                                                  const Eigen::Vector3d&) -> std::optional<control::ContactPoint> {
-            const sim::ClampMonitor* monitor = s->clamp_monitor();
-            if (!monitor) return std::nullopt;
-            clamp::Obb leaf_W, partner_W;
-            const int index = monitor->FindLink(tree_name, "contact_point 'obb_centre'");
-            if (monitor->DangerousBoxes(index, &leaf_W, &partner_W)) {
-              *last = control::ContactPoint{tree_link,
-                                            model->CalcLinkPose(tree_link, sensors.q).inverse() * leaf_W.p_WBo};
-            }
-            return *last;
-          });
-    } else if (method != "flange") {
-      throw Error(ctx + ": unknown contact_point method '" + method +
-                  "' (known: flange, ground_truth, forward, obb_centre, or a table {link, p_L})");
-    }
+    controller->SetContactPoint(control::MakeContactPointSpec(lua_tostring(L, -1), d, p.link, ctx));
   } else if (type == LUA_TTABLE) {
     const std::string pctx = ctx + " contact_point";
     CheckKeys(L, -1, {"link", "p_L"}, pctx);
-    control::ContactPoint point;
-    point.link = d.GetLinkIndex(OptStringField(L, -1, "link", d.links.back().name, pctx), pctx);
-    point.p_L = Vec3Field(L, -1, "p_L", Eigen::Vector3d::Zero(), pctx);
-    controller->SetContactPointSource(
-        [point](const control::JointSensors&, const Eigen::Vector3d&) { return point; });
+    control::ContactPointSpec spec;
+    spec.method = control::ContactPointMethod::kFixed;
+    spec.fixed.link = d.GetLinkIndex(OptStringField(L, -1, "link", d.links.back().name, pctx), pctx);
+    spec.fixed.p_L = Vec3Field(L, -1, "p_L", Eigen::Vector3d::Zero(), pctx);
+    controller->SetContactPoint(std::move(spec));
   } else if (type != LUA_TNIL) {
     throw Error(ctx + ": contact_point must be a string or a table {link, p_L}");
   }
@@ -244,6 +167,11 @@ int l_ctl_targets(lua_State* L) {
 int l_ctl_set_force_limit(lua_State* L) {
   return Guard(L, [L] {
     control::CartesianController& c = CheckCartesian(L, "controller:set_force_limit");
+    // One owner of the force limit: the clamp monitor's verdict sets it every step.
+    if (ControllerSim(L).clamp_monitor())
+      throw Error("controller:set_force_limit: this run has a clamp monitor, which sets the force "
+                  "limit every step (its zones' f_max, or the controller's f_max_clamp); set "
+                  "f_max_clamp or the zones instead, or run without sim:clamp_monitor");
     const double f_max = luaL_checknumber(L, 2);
     const bool clamping = lua_isnoneornil(L, 3) ? true : lua_toboolean(L, 3);
     c.SetForceLimit(f_max, clamping);

@@ -350,8 +350,9 @@ void Simulation::StepOnce() {
   if (impl_->controller || impl_->monitor) sensors = ReadSensors();
   // (sensors, controller's model, trees, zones) => per-link danger, f_max, the verdict
   EvaluateClampMonitor(sensors);
-  // (sensors, verdict, model) => tau_d as the controller asks it
-  Eigen::VectorXd tau = CalcControllerTorque(sensors, t);
+  // (contact report or the monitor's boxes, the controller's declared source) => contact hint
+  // (sensors, verdict, hint, model) => tau_d as the controller asks it
+  Eigen::VectorXd tau = CalcControllerTorque(std::move(sensors), t);
   // (tau_d, tau_d of step k-1) => tau_d within |tau| <= tau_max and the rate limit
   LimitCommand(&tau);
   impl_->command = tau;
@@ -384,14 +385,51 @@ void Simulation::EvaluateClampMonitor(const control::JointSensors& sensors) {
   Impl& im = *impl_;
   if (!im.monitor) return;
   im.monitor->Evaluate(model(), sensors.q, sensors.qdot);
-  if (im.controller) im.controller->OnClampMonitor(im.monitor->any_danger(), im.monitor->f_max());
 }
 
-Eigen::VectorXd Simulation::CalcControllerTorque(const control::JointSensors& sensors, double t) {
+std::optional<control::ContactPoint> Simulation::CalcContactHint(
+    const control::JointController& controller, const control::JointSensors& sensors) const {
+  const robot::RobotDescription& d = robot().description();
+  switch (controller.contact_hint_source()) {
+    case control::ContactHintSource::kNone: return std::nullopt;
+    case control::ContactHintSource::kGroundTruth: {
+      // The touching pair with the largest normal force on a robot link, as a point on that
+      // link at the plant's true configuration (ground truth from the contact module).
+      const contact::PairReport* best = nullptr;
+      for (const contact::PairReport& r : Contacts()) {
+        if (d.FindLink(r.link) < 0) continue;
+        if (!best || r.normal_force > best->normal_force) best = &r;
+      }
+      if (!best) return std::nullopt;
+      const int link = d.FindLink(best->link);
+      const Eigen::Isometry3d X_WL = model().CalcLinkPose(link, q());
+      return control::ContactPoint{link, X_WL.inverse() * best->p_WC};
+    }
+    case control::ContactHintSource::kObbCentre: {
+      // The leaf of the monitor's dangerous pair of the declared link, this step's evaluation
+      // on the measured q; none while the link is not flagged, or without a monitor.
+      const ClampMonitor* monitor = impl_->monitor.get();
+      const int link = controller.contact_hint_link();
+      if (!monitor || link < 0) return std::nullopt;
+      clamp::Obb leaf_W, partner_W;
+      const int index = monitor->FindLink(d.links[link].name, "contact_point 'obb_centre'");
+      if (!monitor->DangerousBoxes(index, &leaf_W, &partner_W)) return std::nullopt;
+      const Eigen::Isometry3d X_WL = model().CalcLinkPose(link, sensors.q);
+      return control::ContactPoint{link, X_WL.inverse() * leaf_W.p_WBo};
+    }
+  }
+  return std::nullopt;
+}
+
+Eigen::VectorXd Simulation::CalcControllerTorque(control::JointSensors sensors, double t) {
   Impl& im = *impl_;
   const int n = robot().num_dofs();
   if (!im.controller) return Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd tau = im.controller->CalcTorque(sensors, model());
+  control::ControlInput input;
+  input.contact_hint = CalcContactHint(*im.controller, sensors);
+  input.sensors = std::move(sensors);
+  if (im.monitor) input.clamp = control::ClampVerdict{im.monitor->any_danger(), im.monitor->f_max()};
+  Eigen::VectorXd tau = im.controller->CalcTorque(input, model());
   if (tau.size() != n || !tau.allFinite()) {
     std::ostringstream msg;
     msg << "controller '" << im.controller->name() << "' returned an invalid torque at t = "
@@ -435,6 +473,9 @@ void Simulation::WriteSamples() {
       s.fill(*this, out);
       out += s.columns.size();
     }
+    if (out != im.row.data() + im.row.size())
+      Demand(false, "log row of " + std::to_string(out - im.row.data()) + " values for " +
+                        std::to_string(im.row.size()) + " columns");
     im.log.Row(im.row);
   }
 }
@@ -443,6 +484,8 @@ void Simulation::WriteSamples() {
 // the integrator, so it is told to restart from the modified state.
 void Simulation::Integrate(const Eigen::VectorXd& tau) {
   Impl& im = *impl_;
+  Demand(im.integrator != nullptr, "Integrate before the integrator was started at step " +
+                                       std::to_string(im.step));
   robot().SetCommandedTorque(&im.upd_state(), tau);
   im.integrator->reinitialize(SimTK::Stage::Dynamics, false);
   const double t_next = static_cast<double>(im.step + 1) * im.options.dt;

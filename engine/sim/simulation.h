@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -177,7 +178,9 @@ class Simulation {
   void StepOnce();
   bool RunDueCallbacks(double t);
   void EvaluateClampMonitor(const control::JointSensors& sensors);
-  Eigen::VectorXd CalcControllerTorque(const control::JointSensors& sensors, double t);
+  std::optional<control::ContactPoint> CalcContactHint(const control::JointController& controller,
+                                                       const control::JointSensors& sensors) const;
+  Eigen::VectorXd CalcControllerTorque(control::JointSensors sensors, double t);
   void LimitCommand(Eigen::VectorXd* tau) const;
   void WriteSamples();
   void Integrate(const Eigen::VectorXd& tau);

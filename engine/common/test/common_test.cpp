@@ -1,0 +1,90 @@
+// Tests of the shared helpers: the error tiers, the number formatter, atomic files, data paths.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "common/atomic_file.h"
+#include "common/data_path.h"
+#include "common/error.h"
+#include "common/format.h"
+
+namespace clampsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Tests that a broken invariant is an InternalError, distinct from a user's Error.
+TEST(Errors, DemandThrowsAnInternalErrorThatIsNotAUserError) {
+  EXPECT_NO_THROW(Demand(true, "never shown"));
+  try {
+    Demand(false, "row of 3 values for 4 columns");
+    FAIL();
+  } catch (const Error&) {
+    FAIL() << "an internal error must not look like bad input";
+  } catch (const InternalError& e) {
+    EXPECT_NE(std::string(e.what()).find("internal error"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("row of 3 values for 4 columns"), std::string::npos);
+  }
+}
+
+// Tests that FormatExact reads back as the same double and is the shortest such text.
+TEST(Format, ExactIsShortestRoundTrip) {
+  EXPECT_EQ(FormatExact(0.003), "0.003");
+  EXPECT_EQ(FormatExact(-87), "-87");
+  EXPECT_EQ(FormatExact(std::nan("")), "nan");
+  EXPECT_EQ(FormatExact(-std::nan("")), "nan");
+  EXPECT_EQ(FormatExact(std::numeric_limits<double>::infinity()), "inf");
+  for (double v : {0.1 + 0.2, 1.0 / 3.0, 6.02214076e23, 5e-324, 1e300 * 10}) {
+    const std::string s = FormatExact(v);
+    EXPECT_EQ(std::strtod(s.c_str(), nullptr), v) << s;
+  }
+}
+
+// Tests that an atomic write replaces the file whole, creates folders, and on failure leaves
+// the old file as it was.
+TEST(AtomicFile, ReplacesWholeAndKeepsTheOldFileOnFailure) {
+  const fs::path dir = fs::temp_directory_path() / "clampsim_common_test";
+  fs::remove_all(dir);
+  const fs::path file = dir / "a" / "b" / "summary.json";
+  WriteFileAtomic(file.string(), "first\n");
+  EXPECT_EQ(Read(file), "first\n");
+  WriteFileAtomic(file.string(), "second\n");
+  EXPECT_EQ(Read(file), "second\n");
+  EXPECT_FALSE(fs::exists(file.string() + ".tmp"));
+  // A target that is a folder cannot be replaced: an Error naming it, the folder untouched.
+  fs::create_directories(dir / "folder");
+  try {
+    WriteFileAtomic((dir / "folder").string(), "x");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("folder"), std::string::npos);
+  }
+  EXPECT_TRUE(fs::is_directory(dir / "folder"));
+  fs::remove_all(dir);
+}
+
+// Tests that data files are found in the source tree from any working folder.
+TEST(DataPath, FindsTheSourceTreesFilesFromElsewhere) {
+  const fs::path before = fs::current_path();
+  fs::current_path(fs::temp_directory_path());
+  const std::string urdf = FindDataFile("robots/panda/panda.urdf");
+  EXPECT_TRUE(fs::exists(urdf)) << urdf;
+  EXPECT_EQ(FindDataFile("no/such/file.lua"), "no/such/file.lua");
+  EXPECT_EQ(FindDataFile(""), "");
+  fs::current_path(before);
+}
+
+}  // namespace
+}  // namespace clampsim
