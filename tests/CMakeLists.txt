@@ -78,3 +78,18 @@ add_test(NAME cli.run_expectation_fails
          COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};run;tests/cli/expect_fails.lua;--out;${TEST_OUT}/expect_fails"
          -DEXPECT_FAIL=ON "-DREGEX=expectation failed: expect_le x: 2 > bound 1 \\(tests/cli/expect_fails.lua:6\\).*expect_before event a before b: t_a = nan is not before t_b = 1.*expect_ge never recorded: nan < bound 0"
          -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${expect})
+# Goldens hold physics: wall-clock keys, failed checks and missing golden files.
+add_test(NAME cli.goldens_physics_not_clock
+         COMMAND ${CMAKE_COMMAND} -DEXE=${EXE} -DOUT=${TEST_OUT}/goldens -DWORKDIR=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/goldens.cmake)
+# Messages: valid names listed, the placing line named, only written files named, null for never.
+add_test(NAME cli.messages
+         COMMAND ${CMAKE_COMMAND} -DEXE=${EXE} -DOUT=${TEST_OUT}/messages -DWORKDIR=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/messages.cmake)
+# Videos through ffmpeg, checked with ffprobe (frames, size, duration).
+add_test(NAME cli.video
+         COMMAND ${CMAKE_COMMAND} -DEXE=${EXE} -DOUT=${TEST_OUT}/video -DWORKDIR=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/video.cmake)
+add_test(NAME cli.plot_ranges_legend_subplots
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};plot;tests/cli/plot_input.csv;--out;${TEST_OUT}/plot_subplots.png;--xrange;0,1;--subplot;y=f|hlines=50=f_max head,100=2 F_qs|yrange=0,;--subplot;y=danger.a|y2=f|weight=0.5"
+         "-DREGEX=wrote .*plot_subplots.png" -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${expect})

@@ -2,7 +2,10 @@
 // tests (test) and the thesis suite (suite), run benchmarks, generate robot meshes.
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -29,6 +32,23 @@
 
 namespace {
 
+// The files of `dir` (not its subfolders) written since `since`, sorted: "log.csv,
+// summary.json, ..." (at most 6 named, then "and N more").
+std::string WrittenFiles(const std::string& dir, std::filesystem::file_time_type since) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    std::error_code e2;
+    if (entry.is_regular_file(e2) && entry.last_write_time(e2) >= since)
+      names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  std::string out;
+  for (size_t i = 0; i < names.size() && i < 6; ++i) out += (i ? ", " : "") + names[i];
+  if (names.size() > 6) out += " and " + std::to_string(names.size() - 6) + " more";
+  return out;
+}
+
 int RunCommand(const std::string& script, const std::string& out,
                const std::vector<std::string>& sets) {
   clampsim::lua::ScriptOptions options;
@@ -42,11 +62,17 @@ int RunCommand(const std::string& script, const std::string& out,
   }
   // One progress line on a terminal only: never when piped or under CI.
   options.progress = isatty(fileno(stderr)) && std::getenv("CI") == nullptr;
+  // File times can be coarser than the clock (a few ms): a second of slack, so that a file
+  // written right at the start counts, and only a run less than a second earlier could show.
+  const auto started = std::filesystem::file_time_type::clock::now() - std::chrono::seconds(1);
   const clampsim::lua::ScriptOutcome outcome = clampsim::lua::RunScript(options);
   for (const std::string& name : outcome.unused_sets)
     std::fprintf(stderr, "clampsim: warning: --set %s was not read by the script\n", name.c_str());
-  for (const std::string& dir : outcome.out_dirs)
-    if (!dir.empty()) std::printf("clampsim: output in %s (log.csv, summary.json)\n", dir.c_str());
+  for (const std::string& dir : outcome.out_dirs) {
+    if (dir.empty()) continue;
+    const std::string written = WrittenFiles(dir, started);
+    if (!written.empty()) std::printf("clampsim: output in %s (%s)\n", dir.c_str(), written.c_str());
+  }
   for (const std::string& table : outcome.iso_tables) std::printf("%s", table.c_str());
   // clampsim.expect_* also count in a plain run: a failed one fails the command.
   int failed = 0;
@@ -119,6 +145,74 @@ std::vector<std::string> SplitCommas(const std::string& s) {
   return out;
 }
 
+// "65,130=2 F_qs": horizontal lines, each VALUE or VALUE=LABEL.
+std::vector<clampsim::render::HLine> ParseHLines(const std::string& text, const std::string& what) {
+  std::vector<clampsim::render::HLine> out;
+  for (const std::string& item : SplitCommas(text)) {
+    const size_t eq = item.find('=');
+    clampsim::render::HLine h;
+    const std::string value = item.substr(0, eq);
+    try {
+      size_t used = 0;
+      h.value = std::stod(value, &used);
+      if (used != value.size() || !std::isfinite(h.value)) throw std::invalid_argument(value);
+    } catch (const std::exception&) {
+      throw clampsim::Error(what + ": '" + value + "' is not a number");
+    }
+    if (eq != std::string::npos) h.label = item.substr(eq + 1);
+    out.push_back(h);
+  }
+  return out;
+}
+
+// --subplot 'y=A,B|y2=C|ylabel=L|yrange=0,1|hlines=65=f_max|kind=lines|logy=1|weight=2'.
+clampsim::render::PlotPanel ParsePanel(const std::string& text) {
+  clampsim::render::PlotPanel p;
+  const std::string what = "--subplot '" + text + "'";
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t semi = text.find('|', start);
+    const std::string field = text.substr(start, semi == std::string::npos ? std::string::npos : semi - start);
+    start = semi == std::string::npos ? text.size() + 1 : semi + 1;
+    if (field.empty()) continue;
+    const size_t eq = field.find('=');
+    if (eq == std::string::npos) throw clampsim::Error(what + ": '" + field + "' is not key=value");
+    const std::string key = field.substr(0, eq), value = field.substr(eq + 1);
+    if (key == "y") {
+      p.y = SplitCommas(value);
+    } else if (key == "y2") {
+      p.y2 = SplitCommas(value);
+    } else if (key == "ylabel") {
+      p.ylabel = value;
+    } else if (key == "y2label") {
+      p.y2label = value;
+    } else if (key == "title") {
+      p.title = value;
+    } else if (key == "kind") {
+      p.kind = value;
+    } else if (key == "yrange") {
+      p.yrange = clampsim::render::ParseRange(value, what + " yrange");
+    } else if (key == "y2range") {
+      p.y2range = clampsim::render::ParseRange(value, what + " y2range");
+    } else if (key == "hlines") {
+      p.hlines = ParseHLines(value, what + " hlines");
+    } else if (key == "logy") {
+      p.logy = value == "1" || value == "true";
+    } else if (key == "weight") {
+      try {
+        p.weight = std::stod(value);
+      } catch (const std::exception&) {
+        throw clampsim::Error(what + ": weight '" + value + "' is not a number");
+      }
+    } else {
+      throw clampsim::Error(what + ": unknown key '" + key +
+                            "' (known: y, y2, ylabel, y2label, title, kind, yrange, y2range, "
+                            "hlines, logy, weight)");
+    }
+  }
+  return p;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -154,7 +248,9 @@ int main(int argc, char** argv) {
   test->add_option("--out", test_options.out, "Output folder (default out/test/<name>)");
   test->add_option("--golden", test_options.golden, "Golden file (default <dir>/goldens/<name>.json)");
   test->add_flag("--update-goldens", test_options.update_goldens,
-                 "Rewrite the golden values from this run");
+                 "Rewrite the golden values from this run (refused when a check failed)");
+  test->add_flag("--force", test_options.force,
+                 "With --update-goldens: write them even though a check failed");
   test->add_option("--set", test_sets, "Script parameter name=value (repeatable)")->take_all();
 
   clampsim::cli::SuiteOptions suite_options;
@@ -193,30 +289,47 @@ int main(int argc, char** argv) {
   meshes->add_option("--out", mesh_dir, "Output folder")->capture_default_str();
 
   // render: the script sets up its simulation; sim:run() renders it instead of running.
-  std::string scene, render_out = "snapshot.png", camera = "iso", overlays;
+  std::string scene, render_out = "snapshot.png", camera = "auto", overlays, video;
   int width = 800, height = 600;
+  double fps = 30, speed = 1;
   std::vector<std::string> render_sets;
   CLI::App* render = app.add_subcommand("render", "Render a scene script's set-up to PNG without running it");
   render->add_option("scene", scene, "Lua scene or experiment script")->required();
   render->add_option("--out", render_out, "Output PNG")->capture_default_str();
-  render->add_option("--camera", camera, "front, side, top or iso")->capture_default_str();
+  render->add_option("--camera", camera, "auto, front, side, top or iso")->capture_default_str();
+  render->add_option("--video", video, "Run the script and record it to this MP4 (ffmpeg)");
+  render->add_option("--fps", fps, "Video frames per second")->capture_default_str();
+  render->add_option("--speed", speed, "Simulated seconds per video second")->capture_default_str();
   render->add_option("--width", width, "Image width, px")->capture_default_str();
   render->add_option("--height", height, "Image height, px")->capture_default_str();
-  render->add_option("--overlays", overlays, "Comma-separated: zones, contacts, target, label");
+  render->add_option("--overlays", overlays, "Comma-separated: zones, contacts, target, label, clamp");
   render->add_option("--set", render_sets, "Script parameter name=value (repeatable)")->take_all();
 
   clampsim::render::PlotSpec plot_spec;
-  std::string plot_y, plot_hlines;
+  std::string plot_y, plot_y2, plot_hlines, plot_xrange, plot_yrange, plot_y2range;
+  std::vector<std::string> plot_subplots;
   CLI::App* plot = app.add_subcommand("plot", "Plot CSV columns to PNG through gnuplot");
   plot->add_option("csv", plot_spec.csv, "CSV file with a header row (e.g. a run's log.csv)")->required();
   plot->add_option("--x", plot_spec.x, "x column")->capture_default_str();
-  plot->add_option("--y", plot_y, "Comma-separated y columns")->required();
+  plot->add_option("--y", plot_y, "Comma-separated y columns (or give --subplot)");
+  plot->add_option("--y2", plot_y2, "Comma-separated columns on a second axis on the right");
   plot->add_option("--out", plot_spec.file, "Output PNG")->required();
   plot->add_option("--kind", plot_spec.kind, "lines, timeline or bars")->capture_default_str();
   plot->add_option("--title", plot_spec.title, "Title");
   plot->add_option("--xlabel", plot_spec.xlabel, "x axis label (default: the x column)");
   plot->add_option("--ylabel", plot_spec.ylabel, "y axis label");
-  plot->add_option("--hlines", plot_hlines, "Comma-separated horizontal lines (e.g. f_max)");
+  plot->add_option("--y2label", plot_spec.y2label, "Second y axis label");
+  plot->add_option("--hlines", plot_hlines,
+                   "Comma-separated horizontal lines, each VALUE or VALUE=LABEL (e.g. 65=f_max head)");
+  plot->add_option("--xrange", plot_xrange, "x range LO,HI (an empty end is open)");
+  plot->add_option("--yrange", plot_yrange, "y range LO,HI");
+  plot->add_option("--y2range", plot_y2range, "Second y axis range LO,HI");
+  plot->add_flag("--logx", plot_spec.logx, "Log scale on x");
+  plot->add_flag("--logy", plot_spec.logy, "Log scale on y");
+  plot->add_option("--subplot", plot_subplots,
+                   "A stacked panel, top first (repeatable): 'y=A,B|y2=C|ylabel=L|y2label=L|"
+                   "yrange=LO,HI|y2range=LO,HI|hlines=V=LABEL,...|kind=K|logy=1|weight=W'")
+      ->take_all();
   plot->add_option("--width", plot_spec.width, "Width, px")->capture_default_str();
   plot->add_option("--height", plot_spec.height, "Height, px")->capture_default_str();
 
@@ -251,8 +364,20 @@ int main(int argc, char** argv) {
           throw clampsim::Error("--set '" + s + "': expected name=value");
         options.sets[s.substr(0, eq)] = s.substr(eq + 1);
       }
-      std::filesystem::remove(render_out);  // so a script that never calls sim:run() is caught
-      options.render.file = render_out;
+      const bool record = !video.empty();
+      if (record) {
+        if (width % 2 || height % 2)
+          throw clampsim::Error("--video: --width and --height must be even, got " +
+                                std::to_string(width) + "x" + std::to_string(height));
+        if (!(fps >= 1 && fps <= 240)) throw clampsim::Error("--fps must lie in [1, 240]");
+        if (!(speed > 0) || !std::isfinite(speed)) throw clampsim::Error("--speed must be > 0");
+      }
+      const std::string product = record ? video : render_out;
+      std::filesystem::remove(product);  // so a script that never calls sim:run() is caught
+      if (!record) options.render.file = render_out;
+      options.render.video = record ? std::filesystem::absolute(video).string() : "";
+      options.render.fps = fps;
+      options.render.speed = speed;
       options.render.camera = camera;
       options.render.width = width;
       options.render.height = height;
@@ -264,20 +389,24 @@ int main(int argc, char** argv) {
         throw;
       }
       std::filesystem::remove_all(options.out_dir);  // the unrun summary is of no use
-      if (!std::filesystem::exists(render_out))
+      if (!std::filesystem::exists(product))
         throw clampsim::Error("render: " + scene + " never called sim:run(): nothing to render");
-      std::printf("clampsim: wrote %s\n", render_out.c_str());
+      std::printf("clampsim: wrote %s\n", product.c_str());
       return 0;
     }
     if (*plot) {
       plot_spec.y = SplitCommas(plot_y);
-      for (const std::string& h : SplitCommas(plot_hlines)) {
-        try {
-          plot_spec.hlines.push_back(std::stod(h));
-        } catch (const std::exception&) {
-          throw clampsim::Error("--hlines: '" + h + "' is not a number");
-        }
-      }
+      plot_spec.y2 = SplitCommas(plot_y2);
+      plot_spec.hlines = ParseHLines(plot_hlines, "--hlines");
+      if (!plot_xrange.empty()) plot_spec.xrange = clampsim::render::ParseRange(plot_xrange, "--xrange");
+      if (!plot_yrange.empty()) plot_spec.yrange = clampsim::render::ParseRange(plot_yrange, "--yrange");
+      if (!plot_y2range.empty())
+        plot_spec.y2range = clampsim::render::ParseRange(plot_y2range, "--y2range");
+      for (const std::string& sub : plot_subplots) plot_spec.subplots.push_back(ParsePanel(sub));
+      if (!plot_spec.subplots.empty() && !(plot_spec.y.empty() && plot_spec.y2.empty()))
+        throw clampsim::Error("--subplot: give the y columns per panel, not with --y or --y2");
+      if (plot_spec.subplots.empty() && plot_spec.y.empty())
+        throw clampsim::Error("plot: give --y COLUMNS or --subplot PANEL");
       clampsim::render::Plot(plot_spec);
       std::printf("clampsim: wrote %s\n", plot_spec.file.c_str());
       return 0;

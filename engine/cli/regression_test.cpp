@@ -39,6 +39,27 @@ std::string Num(double v) {
 // machine; loosen a key by hand where another compiler or libm may differ.
 double DefaultTolerance(double v) { return std::max(1e-6 * std::abs(v), 1e-9); }
 
+bool EndsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+}  // namespace
+
+bool IsWallClockKey(const std::string& key) {
+  // The last dotted component names the quantity ("clamp.set_1.mean_us" -> "mean_us").
+  const size_t dot = key.rfind('.');
+  const std::string name = dot == std::string::npos ? key : key.substr(dot + 1);
+  if (name == "rtf" || name == "wall_time_s" || name == "wall_s" || name == "render_s" ||
+      name == "tree_load_s" || name == "cpu_s")
+    return true;
+  for (const char* unit : {"_us", "_ms", "_ns"})
+    if (EndsWith(name, unit)) return true;
+  // Ratios of two timings and real-time factors are clock readings too.
+  return name.rfind("speedup", 0) == 0 || EndsWith(name, "_rtf");
+}
+
+namespace {
+
 }  // namespace
 
 int RunRegressionTest(const TestOptions& options) {
@@ -69,18 +90,34 @@ int RunRegressionTest(const TestOptions& options) {
   Json results = Json::object();
   if (fs::exists(summary_path)) results = ReadJsonFile(summary_path.string()).value("results", Json::object());
   const bool has_golden = fs::exists(golden_path);
-  if (!has_golden && !options.golden.empty() && !options.update_goldens)
-    throw Error("--golden '" + golden_path + "' not found");
+  if (options.update_goldens && !failures.empty() && !options.force) {
+    std::fprintf(stderr,
+                 "clampsim test: FAIL %s: %zu of %d checks failed; goldens not written "
+                 "(fix the run, or pass --force to write them anyway)\n",
+                 options.script.c_str(), failures.size(), checks);
+    for (const std::string& f : failures) std::fprintf(stderr, "  %s\n", f.c_str());
+    std::fprintf(stderr, "  logs: %s (summary.json)\n", logs.c_str());
+    return 1;
+  }
+  // A missing golden file is the same with and without --golden: a note, no golden checks.
   if (options.update_goldens) {
     Json old = has_golden ? ReadJsonFile(golden_path) : Json::object();
     const Json old_results = old.value("results", Json::object());
     const std::set<std::string> ignore = old.value("ignore", std::set<std::string>{});
+    const std::set<std::string> include = old.value("include", std::set<std::string>{});
     Json golden = old.is_object() ? old : Json::object();  // keeps a comment, say
     golden["script"] = options.script;
     golden["ignore"] = ignore;
+    if (!include.empty()) golden["include"] = include;
     golden["results"] = Json::object();
+    std::vector<std::string> clock_keys;
     for (const auto& [key, value] : results.items()) {
       if (ignore.count(key) || !value.is_number()) continue;
+      // Goldens hold physics: wall-clock figures only when the golden file includes them.
+      if (IsWallClockKey(key) && !include.count(key)) {
+        clock_keys.push_back(key);
+        continue;
+      }
       const double v = value.get<double>();
       Json entry = old_results.value(key, Json::object());
       entry["value"] = v;
@@ -89,14 +126,34 @@ int RunRegressionTest(const TestOptions& options) {
     }
     for (const auto& [key, entry] : old_results.items())
       if (!golden["results"].contains(key))
-        std::printf("  note: golden %s dropped (the run no longer records it)\n", key.c_str());
-    fs::create_directories(fs::path(golden_path).parent_path());
-    std::ofstream(golden_path) << golden.dump(2) << "\n";
+        std::printf("  note: golden %s dropped (%s)\n", key.c_str(),
+                    IsWallClockKey(key) && !include.count(key)
+                        ? "it measures wall time; list it under \"include\" to keep it"
+                        : "the run no longer records it");
+    if (!clock_keys.empty()) {
+      std::string list;
+      for (const std::string& k : clock_keys) list += (list.empty() ? "" : ", ") + k;
+      std::printf("  note: not written, they measure wall time: %s\n", list.c_str());
+    }
+    const fs::path dir = fs::path(golden_path).parent_path();
+    if (!dir.empty()) fs::create_directories(dir);
+    const std::string tmp = golden_path + ".tmp";
+    {
+      std::ofstream out(tmp);
+      if (!(out << golden.dump(2) << "\n")) throw Error("cannot write '" + tmp + "'");
+    }
+    fs::rename(tmp, golden_path);
     std::printf("  wrote %s (%zu values)\n", golden_path.c_str(), golden["results"].size());
   } else if (has_golden) {
     const Json golden = ReadJsonFile(golden_path);
     const Json golden_results = golden.value("results", Json::object());  // outlives the loop
+    const std::set<std::string> include = golden.value("include", std::set<std::string>{});
     for (const auto& [key, entry] : golden_results.items()) {
+      if (IsWallClockKey(key) && !include.count(key)) {
+        std::printf("  note: golden %s skipped: it measures wall time (list it under \"include\" "
+                    "to check it)\n", key.c_str());
+        continue;
+      }
       ++checks;
       const double g = entry.at("value").get<double>();
       const double tol = entry.value("tolerance", 0.0) + entry.value("rel_tolerance", 0.0) * std::abs(g);

@@ -143,6 +143,45 @@ void LoadRun(const SuiteOptions& options, ScriptRun& run) {
     run.results = summary["results"];
 }
 
+// [lo, hi] with null for an open end.
+render::Range JsonRange(const Json& j, const std::string& what) {
+  if (!j.is_array() || j.size() != 2) throw Error(what + ": expected [lo, hi]");
+  auto end = [&](const Json& v) {
+    if (v.is_null()) return std::nan("");
+    if (!v.is_number()) throw Error(what + ": expected numbers or null");
+    return v.get<double>();
+  };
+  return {end(j[0]), end(j[1])};
+}
+
+// A panel of a spec's plot: y, y2, kind, title, ylabel, y2label, hlines (numbers or
+// [value, "label"]), yrange, y2range, logy, weight.
+void ReadPanel(const Json& p, const std::string& what, render::PlotPanel* panel) {
+  if (p.contains("y"))
+    for (const Json& y : p["y"]) panel->y.push_back(y.get<std::string>());
+  if (p.contains("y2"))
+    for (const Json& y : p["y2"]) panel->y2.push_back(y.get<std::string>());
+  panel->kind = p.value("kind", panel->kind);
+  panel->title = p.value("title", panel->title);
+  panel->ylabel = p.value("ylabel", panel->ylabel);
+  panel->y2label = p.value("y2label", panel->y2label);
+  if (p.contains("hlines")) {
+    for (const Json& h : p["hlines"]) {
+      if (h.is_number()) {
+        panel->hlines.push_back({h.get<double>(), ""});
+      } else if (h.is_array() && h.size() == 2 && h[0].is_number() && h[1].is_string()) {
+        panel->hlines.push_back({h[0].get<double>(), h[1].get<std::string>()});
+      } else {
+        throw Error(what + ": hlines are numbers or [value, \"label\"]");
+      }
+    }
+  }
+  if (p.contains("yrange")) panel->yrange = JsonRange(p["yrange"], what + " yrange");
+  if (p.contains("y2range")) panel->y2range = JsonRange(p["y2range"], what + " y2range");
+  panel->logy = p.value("logy", false);
+  panel->weight = p.value("weight", 1.0);
+}
+
 void DrawPlots(const SuiteOptions& options, ScriptRun& run) {
   if (!run.ok || !run.spec.contains("figures")) return;
   const fs::path dir = fs::path(options.out_dir) / run.name;
@@ -151,16 +190,24 @@ void DrawPlots(const SuiteOptions& options, ScriptRun& run) {
     const Json& p = figure["plot"];
     render::PlotSpec spec;
     try {
-      spec.csv = (dir / Field(p, "csv", run.name + " plot")).string();
-      spec.file = (dir / Field(p, "file", run.name + " plot")).string();
+      const std::string what = run.name + " plot";
+      spec.csv = (dir / Field(p, "csv", what)).string();
+      spec.file = (dir / Field(p, "file", what)).string();
       spec.x = p.value("x", std::string("t"));
-      for (const Json& y : p.at("y")) spec.y.push_back(y.get<std::string>());
-      spec.kind = p.value("kind", std::string("lines"));
-      spec.title = p.value("title", std::string());
       spec.xlabel = p.value("xlabel", std::string());
-      spec.ylabel = p.value("ylabel", std::string());
-      if (p.contains("hlines"))
-        for (const Json& h : p["hlines"]) spec.hlines.push_back(h.get<double>());
+      if (p.contains("xrange")) spec.xrange = JsonRange(p["xrange"], what + " xrange");
+      spec.logx = p.value("logx", false);
+      if (p.contains("width")) spec.width = p["width"].get<int>();
+      if (p.contains("height")) spec.height = p["height"].get<int>();
+      ReadPanel(p, what, &spec);
+      spec.title = p.value("title", std::string());
+      if (p.contains("subplots")) {
+        for (const Json& sub : p["subplots"]) {
+          render::PlotPanel panel;
+          ReadPanel(sub, what + " subplot", &panel);
+          spec.subplots.push_back(panel);
+        }
+      }
       render::Plot(spec);
     } catch (const std::exception& e) {
       run.plot_errors.push_back(e.what());
@@ -197,6 +244,7 @@ std::string OurValue(const ScriptRun& run, const Json& row, bool quick) {
     if (!run.results.contains(key))
       return "n/a (" + key + " not recorded" + (quick ? "; quick mode runs fewer cases" : "") + ")";
     const Json& x = run.results[key];
+    if (x.is_null()) return "never";  // an event that did not happen (recorded as nil)
     if (!x.is_number()) return "n/a (" + key + " is " + x.dump() + ")";
     *v = x.get<double>();
     return "";
@@ -271,10 +319,14 @@ void WriteReport(const SuiteOptions& options, const Json& spec, const std::vecto
             ours = "failed: " + (run.plot_errors.empty() ? file + " not written"
                                                          : run.plot_errors.front());
         } else {
+          // A file the script wrote: an image (a snapshot) shows, anything else is linked.
           const std::string file = figure["file"].get<std::string>();
-          ours = fs::exists(fs::path(options.out_dir) / run.name / file)
-                     ? "[" + file + "](" + run.name + "/" + file + ")"
-                     : "failed: " + file + " not written";
+          const std::string link = run.name + "/" + file;
+          const bool image = fs::path(file).extension() == ".png";
+          ours = !fs::exists(fs::path(options.out_dir) / run.name / file)
+                     ? "failed: " + file + " not written"
+                 : image ? "[![" + file + "](" + link + ")](" + link + ")"
+                         : "[" + file + "](" + link + ")";
         }
         md << "| " << Cell(figure["figure"]) << " | " << Cell(figure["thesis"]) << " | "
            << Cell(ours) << " | " << Cell(figure["comment"]) << " |\n";
@@ -306,8 +358,14 @@ void CheckSpec(const Json& spec, const std::string& file) {
       if (figure.contains("plot")) {
         Field(figure["plot"], "csv", fctx + " plot");
         Field(figure["plot"], "file", fctx + " plot");
-        if (!figure["plot"].contains("y") || !figure["plot"]["y"].is_array())
-          throw Error(fctx + " plot: 'y' must be an array of column names");
+        const Json& p = figure["plot"];
+        const bool panels = p.contains("subplots") && p["subplots"].is_array();
+        if (!panels && (!p.contains("y") || !p["y"].is_array()))
+          throw Error(fctx + " plot: 'y' must be an array of column names (or give 'subplots')");
+        if (panels)
+          for (const Json& sub : p["subplots"])
+            if (!sub.contains("y") || !sub["y"].is_array())
+              throw Error(fctx + " plot: each subplot needs a 'y' array of column names");
       } else {
         Field(figure, "file", fctx);
       }

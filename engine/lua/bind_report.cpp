@@ -1,5 +1,7 @@
 // sim:iso_report(): the ISO/TS 15066 verdict of the run so far, as summary.json holds it;
 // sim:result(key): a recorded figure, for the checks of regression scripts.
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "lua/bindings.h"
@@ -47,7 +49,7 @@ int l_result(lua_State* L) {
     const std::string key = luaL_checkstring(L, 2);
     const auto& results = CheckSim(L, 1)->results();
     auto it = results.find(key);
-    if (it == results.end())
+    if (it == results.end() || std::isnan(it->second))  // not recorded, or "never"
       lua_pushnil(L);
     else
       lua_pushnumber(L, it->second);

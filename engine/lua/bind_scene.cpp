@@ -58,6 +58,9 @@ int l_bodypart(lua_State* L) {
     spec.friction = OptNumberField(L, 3, "friction", spec.friction, ctx);
     spec.overlap_tolerance = OptNumberField(L, 3, "overlap_tolerance", spec.overlap_tolerance, ctx);
     sim->AddBodyPart(spec);
+    luaL_where(L, 1);  // "script.lua:12: ", for errors found when the run starts
+    GetContext(L).placed_at[{sim.get(), spec.name}] = lua_tostring(L, -1);
+    lua_pop(L, 1);
     NewUserdata<BodyPartRef>(L, kBodyPartType, BodyPartRef{sim, spec.name});
     return 1;
   });
@@ -167,6 +170,28 @@ void RegisterScene(lua_State* L) {
                                          {nullptr, nullptr}};
   luaL_setfuncs(L, sim_methods, 0);
   lua_pop(L, 2);
+}
+
+void RethrowAtPlacement(lua_State* L, const sim::Simulation& sim, const std::exception& e) {
+  const std::string message = e.what();
+  for (const sim::BodyPartSpec& b : sim.body_parts()) {
+    if (message.rfind("body part '" + b.name + "' ", 0) != 0) continue;
+    const auto it = GetContext(L).placed_at.find({&sim, b.name});
+    if (it == GetContext(L).placed_at.end() || it->second.empty()) break;
+    // The script's line: sim:run may reach here through the render module's wrapper (a C
+    // function, which has no line), so the first level that has one.
+    std::string run_at;
+    for (int level = 1; level <= 3 && run_at.empty(); ++level) {
+      luaL_where(L, level);
+      run_at = lua_tostring(L, -1);
+      lua_pop(L, 1);
+    }
+    while (!run_at.empty() && (run_at.back() == ' ' || run_at.back() == ':')) run_at.pop_back();
+    // The line that placed the part, then where the run found it.
+    throw ScriptError(it->second + message + " (sim:bodypart here; found when the run started" +
+                      (run_at.empty() ? "" : " at " + run_at) + ")");
+  }
+  throw;
 }
 
 }  // namespace clampsim::lua

@@ -1,4 +1,5 @@
 // Lua bindings of engine/sim: clampsim.new{...} and the Simulation methods.
+#include <cmath>
 #include <filesystem>
 
 #include "lua/bindings.h"
@@ -274,6 +275,28 @@ int l_log(lua_State* L) {
       lua_pop(L, 1);
     }
     const double every = OptNumberField(L, 2, "every", 0, "sim:log");
+    // contact.<part>.<field>: a part of this scene, named with the valid ones when it is not.
+    for (const std::string& name : names) {
+      if (name.rfind("contact.", 0) != 0) continue;
+      const size_t second = name.find('.', 8);
+      const std::string part = name.substr(8, second == std::string::npos ? std::string::npos
+                                                                          : second - 8);
+      std::string bodies, env;
+      bool known = false;
+      for (const sim::BodyPartSpec& b : sim->body_parts()) {
+        known = known || b.name == part;
+        bodies += (bodies.empty() ? "" : ", ") + b.name;
+      }
+      for (const contact::EnvironmentPart& p : sim->environment()) {
+        known = known || p.name == part;
+        env += (env.empty() ? "" : ", ") + p.name;
+      }
+      if (!known)
+        throw Error("sim:log: '" + name + "': no body part or environment part named '" + part +
+                    "' (body parts: " + (bodies.empty() ? "none" : bodies) +
+                    "; environment parts: " + (env.empty() ? "none" : env) +
+                    "; add parts before sim:log)");
+    }
     sim->Log(names, every);
     return 0;
   });
@@ -281,7 +304,14 @@ int l_log(lua_State* L) {
 
 int l_run(lua_State* L) {
   return Guard(L, [L] {
-    CheckSim(L, 1)->Run();
+    SimPtr& sim = CheckSim(L, 1);
+    try {
+      sim->Run();
+    } catch (const ScriptError&) {
+      throw;
+    } catch (const std::exception& e) {
+      RethrowAtPlacement(L, *sim, e);
+    }
     return 0;
   });
 }
@@ -293,9 +323,12 @@ int l_step(lua_State* L) {
     SimPtr& sim = CheckSim(L, 1);
     try {
       sim->Step(n);
-    } catch (const std::exception& e) {
+    } catch (const ScriptError& e) {
       sim->Finish(sim::RunStatus::kError, e.what());
       throw;
+    } catch (const std::exception& e) {
+      sim->Finish(sim::RunStatus::kError, e.what());
+      RethrowAtPlacement(L, *sim, e);
     }
     return 0;
   });
@@ -318,7 +351,18 @@ int l_time(lua_State* L) {
 int l_record(lua_State* L) {
   return Guard(L, [L] {
     SimPtr& sim = CheckSim(L, 1);
-    sim->Record(luaL_checkstring(L, 2), luaL_checknumber(L, 3));
+    const std::string key = luaL_checkstring(L, 2);
+    // nil: "never" (an event that did not happen), JSON null in summary.json and an empty
+    // cell in results.csv; held as NaN, which the summary writes as null.
+    if (lua_isnoneornil(L, 3)) {
+      sim->Record(key, std::nan(""));
+      return 0;
+    }
+    const double v = luaL_checknumber(L, 3);
+    if (!std::isfinite(v))
+      throw Error("sim:record('" + key + "'): the value is " + FormatNumber(v) +
+                  "; record nil for \"never\"");
+    sim->Record(key, v);
     return 0;
   });
 }

@@ -16,6 +16,7 @@
 namespace clampsim::lua {
 
 using SimPtr = std::shared_ptr<sim::Simulation>;
+struct RenderJobs;  // bind_render.cpp: a simulation's captured frames, drawn after its run
 
 // Per-script state, kept in the Lua registry.
 struct ScriptContext {
@@ -28,7 +29,19 @@ struct ScriptContext {
   RenderRequest render;  // `clampsim render`: sim:run() renders instead (bind_render.cpp)
   std::vector<SimPtr> sims;
   std::vector<Expectation> expectations;  // clampsim.expect_* (expectations.cpp)
+  std::map<const sim::Simulation*, std::shared_ptr<RenderJobs>> render_jobs;
+  // Where each body part was placed: "script.lua:12: " by simulation and name (bind_scene.cpp).
+  std::map<std::pair<const sim::Simulation*, std::string>, std::string> placed_at;
 };
+
+// bind_render.cpp: draws the snapshots and videos a simulation captured (after sim:run(),
+// and at the end of the script for simulations stepped by hand); records `render_s` in its
+// results. RenderSeconds: the wall time spent so, kept out of the run's own wall time and rtf.
+void FlushRenders(ScriptContext& context, sim::Simulation& sim);
+double RenderSeconds(const ScriptContext& context, const sim::Simulation& sim);
+// bind_scene.cpp: an error of the run about a body part, pointed at its sim:bodypart line.
+[[noreturn]] void RethrowAtPlacement(lua_State* L, const sim::Simulation& sim,
+                                     const std::exception& e);
 
 ScriptContext& GetContext(lua_State* L);
 void SetContext(lua_State* L, ScriptContext* context);

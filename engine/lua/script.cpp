@@ -34,6 +34,15 @@ ScriptOutcome RunScript(const ScriptOptions& options) {
         failure = e.what();
       }
     }
+    // Snapshots and videos of simulations the script stepped by hand (sim:run draws its own).
+    for (const SimPtr& sim : context.sims) {
+      if (!failure.empty()) break;
+      try {
+        FlushRenders(context, *sim);
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+    }
     // Nothing is lost on failure: every simulation writes its summary and closes its log.
     for (const SimPtr& sim : context.sims) {
       if (!failure.empty()) {

@@ -2,9 +2,11 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "common/error.h"
@@ -21,14 +23,78 @@ std::string Quote(const std::string& s) {
 
 bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
+const char* const kLineColours[] = {"#c00000", "#7030a0", "#008000", "#e08000", "#404040"};
+
+std::string RangeText(const Range& r) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "[";
+  if (std::isfinite(r.lo)) s << r.lo; else s << "*";
+  s << ":";
+  if (std::isfinite(r.hi)) s << r.hi; else s << "*";
+  s << "]";
+  return s.str();
+}
+
+void CheckRange(const Range& r, bool log, const std::string& what) {
+  if (std::isinf(r.lo) || std::isinf(r.hi))
+    throw Error(what + ": the ends must be finite numbers (leave one open instead)");
+  if (std::isfinite(r.lo) && std::isfinite(r.hi) && !(r.lo < r.hi))
+    throw Error(what + ": [" + std::to_string(r.lo) + ", " + std::to_string(r.hi) +
+                "] must have lo < hi");
+  if (log && ((std::isfinite(r.lo) && !(r.lo > 0)) || (std::isfinite(r.hi) && !(r.hi > 0))))
+    throw Error(what + ": a log scale needs a range above 0");
+}
+
 }  // namespace
+
+bool Range::set() const { return std::isfinite(lo) || std::isfinite(hi); }
+Range NoRange() { return {std::nan(""), std::nan("")}; }
+
+Range ParseRange(const std::string& text, const std::string& what) {
+  const size_t sep = text.find_first_of(",:");
+  if (sep == std::string::npos)
+    throw Error(what + " '" + text + "': expected lo,hi (an empty end is open)");
+  auto end = [&](const std::string& part) {
+    if (part.empty() || part == "*") return std::nan("");
+    try {
+      size_t used = 0;
+      const double v = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(v)) throw std::invalid_argument(part);
+      return v;
+    } catch (const std::exception&) {
+      throw Error(what + " '" + text + "': '" + part + "' is not a number");
+    }
+  };
+  return {end(text.substr(0, sep)), end(text.substr(sep + 1))};
+}
+
+void PlotPanel::Validate(const std::string& context) const {
+  if (y.empty()) throw Error(context + ": y must list at least one column");
+  if (kind != "lines" && kind != "timeline" && kind != "bars" && kind != "columns")
+    throw Error(context + ": kind = '" + kind +
+                "': expected 'lines', 'timeline', 'bars' or 'columns'");
+  if (!y2.empty() && kind != "lines")
+    throw Error(context + ": y2 (a second axis) needs kind = 'lines'");
+  for (const HLine& h : hlines)
+    if (!std::isfinite(h.value))
+      throw Error(context + ": hline '" + h.label + "' must be a finite number");
+  CheckRange(yrange, logy, context + " yrange");
+  CheckRange(y2range, false, context + " y2range");
+  if (!(weight > 0) || !std::isfinite(weight))
+    throw Error(context + ": weight must be a positive number");
+}
 
 void PlotSpec::Validate() const {
   if (csv.empty()) throw Error("plot: csv must name a CSV file");
   if (file.empty()) throw Error("plot: file must name the output PNG");
-  if (y.empty()) throw Error("plot: y must list at least one column");
-  if (kind != "lines" && kind != "timeline" && kind != "bars")
-    throw Error("plot: kind = '" + kind + "': expected 'lines', 'timeline' or 'bars'");
+  if (subplots.empty()) {
+    PlotPanel::Validate("plot");
+  } else {
+    for (size_t i = 0; i < subplots.size(); ++i)
+      subplots[i].Validate("plot subplot " + std::to_string(i + 1));
+  }
+  CheckRange(xrange, logx, "plot xrange");
   if (width < 16 || width > 8192 || height < 16 || height > 8192)
     throw Error("plot: size " + std::to_string(width) + "x" + std::to_string(height) +
                 " px outside [16, 8192]");
@@ -47,67 +113,173 @@ std::vector<std::string> CsvHeader(const std::string& path) {
   return cols;
 }
 
-void Plot(const PlotSpec& spec) {
-  spec.Validate();
-  if (!HaveGnuplot()) throw Error("plot: gnuplot not found: install Debian's gnuplot-nox");
-  const std::vector<std::string> cols = CsvHeader(spec.csv);
-  auto index = [&](const std::string& name) {
-    for (size_t i = 0; i < cols.size(); ++i)
-      if (cols[i] == name) return static_cast<int>(i) + 1;
-    throw Error("plot: no column '" + name + "' in '" + spec.csv + "'");
-  };
-  const int ix = index(spec.x);
-  std::vector<int> iy;
-  for (const std::string& y : spec.y) iy.push_back(index(y));
+namespace {
 
-  std::ostringstream g;
-  g << "set terminal pngcairo size " << spec.width << "," << spec.height
-    << " enhanced font 'Sans,10'\n"
-    << "set output " << Quote(spec.file) << "\n"
-    << "set datafile separator ','\n"
-    << "set grid\nset key inside right top noenhanced box opaque\n";
-  if (!spec.title.empty()) g << "set title " << Quote(spec.title) << " noenhanced\n";
-  g << "set xlabel " << Quote(spec.xlabel.empty() ? spec.x : spec.xlabel) << " noenhanced\n";
-  if (!spec.ylabel.empty()) g << "set ylabel " << Quote(spec.ylabel) << " noenhanced\n";
-  for (double h : spec.hlines)
-    g << "set arrow from graph 0, first " << h << " to graph 1, first " << h
-      << " nohead dashtype 2 linewidth 2 linecolor rgb '#c00000'\n";
+// One panel's commands and its plot line; `ix` and `index` look columns up.
+// `stacked`: one of several subplots; `bottom`: the lowest, which alone labels the x axis.
+void WritePanel(const PlotSpec& spec, const PlotPanel& panel, int ix,
+                const std::function<int(const std::string&)>& index, bool stacked, bool bottom,
+                std::ostream& g) {
   const std::string data = Quote(spec.csv);
-  if (spec.kind == "lines") {
+  // The shared x range; bars and columns place their own x.
+  if ((panel.kind == "lines" || panel.kind == "timeline") && spec.xrange.set())
+    g << "set xrange " << RangeText(spec.xrange) << "\n";
+  else
+    g << "set autoscale x\n";
+  if (!panel.title.empty()) g << "set title " << Quote(panel.title) << " noenhanced\n";
+  if (!panel.ylabel.empty()) g << "set ylabel " << Quote(panel.ylabel) << " noenhanced\n";
+  if (panel.logy) g << "set logscale y\n";
+  if (panel.yrange.set()) g << "set yrange " << RangeText(panel.yrange) << "\n";
+  if (!panel.y2.empty()) {
+    g << "set ytics nomirror\nset y2tics\n";
+    if (!panel.y2label.empty()) g << "set y2label " << Quote(panel.y2label) << " noenhanced\n";
+    if (panel.y2range.set()) g << "set y2range " << RangeText(panel.y2range) << "\n";
+  }
+  std::vector<int> iy, iy2;
+  for (const std::string& y : panel.y) iy.push_back(index(y));
+  for (const std::string& y : panel.y2) iy2.push_back(index(y));
+  auto hline_title = [](const HLine& h) {
+    if (!h.label.empty()) return h.label;
+    std::ostringstream s;
+    s << "y = " << h.value;
+    return s.str();
+  };
+  if (panel.kind == "lines") {
     g << "plot ";
     for (size_t k = 0; k < iy.size(); ++k)
       g << (k ? ", " : "") << data << " using " << ix << ":" << iy[k]
-        << " every ::1 with lines linewidth 2 title " << Quote(spec.y[k]);
+        << " every ::1 with lines linewidth 2 title " << Quote(panel.y[k]);
+    for (size_t k = 0; k < iy2.size(); ++k)
+      g << ", " << data << " using " << ix << ":" << iy2[k]
+        << " every ::1 axes x1y2 with steps linewidth 2 dashtype 3 title "
+        << Quote(panel.y2[k] + " (right)");
+    // Each horizontal line is a constant function: its own colour and dash, in the legend.
+    for (size_t k = 0; k < panel.hlines.size(); ++k)
+      g << ", " << panel.hlines[k].value << " with lines dashtype " << 2 + k % 3
+        << " linewidth 2 linecolor rgb '" << kLineColours[k % 5] << "' title "
+        << Quote(hline_title(panel.hlines[k]));
     g << "\n";
-  } else if (spec.kind == "timeline") {
+  } else if (panel.kind == "timeline") {
     // One horizontal bar per y column, drawn where its value is > 0.
     g << "set ytics (";
     for (size_t k = 0; k < iy.size(); ++k)
-      g << (k ? ", " : "") << Quote(spec.y[k]) << " " << k + 1;
+      g << (k ? ", " : "") << Quote(panel.y[k]) << " " << k + 1;
     g << ")\nset yrange [0.4:" << iy.size() + 0.6 << "]\nunset key\nplot ";
     for (size_t k = 0; k < iy.size(); ++k)
       g << (k ? ", " : "") << data << " using " << ix << ":($" << iy[k] << " > 0 ? " << k + 1
         << " : NaN) every ::1 with lines linewidth 12";
     g << "\n";
+  } else if (panel.kind == "columns") {
+    // One bar per y column, its value in the first data row: a one-row table as bars.
+    g << "set style fill solid 0.8 border -1\nset boxwidth 0.7\nunset key\nset xtics (";
+    for (size_t k = 0; k < iy.size(); ++k)
+      g << (k ? ", " : "") << Quote(panel.y[k]) << " " << k + 1;
+    g << ") rotate by 30 right noenhanced\nset xrange [0.4:" << iy.size() + 0.6 << "]\n"
+      << (panel.yrange.set() || panel.logy ? "" : "set yrange [0:*]\n");
+    for (size_t k = 0; k < panel.hlines.size(); ++k)
+      g << "set arrow from graph 0, first " << panel.hlines[k].value << " to graph 1, first "
+        << panel.hlines[k].value << " nohead dashtype 2 linewidth 2 linecolor rgb '"
+        << kLineColours[k % 5] << "'\n";
+    g << "plot ";
+    for (size_t k = 0; k < iy.size(); ++k)
+      g << (k ? ", " : "") << data << " using (" << k + 1 << "):" << iy[k]
+        << " every ::1::1 with boxes linecolor " << k + 1;
+    g << "\n";
   } else {  // bars
     g << "set style data histograms\nset style histogram cluster gap 1\n"
       << "set style fill solid 0.8 border -1\nset boxwidth 0.9\n"
       // Bars start at zero, so their lengths compare; the key sits outside the bars.
-      << "set yrange [0:*]\nset key outside top center horizontal\n"
-      << "set key autotitle columnhead\nplot ";
+      << (panel.yrange.set() || panel.logy ? "" : "set yrange [0:*]\n")
+      // Stacked panels keep their keys in the right margin, apart from each other.
+      << (stacked ? "set key outside right top vertical noenhanced\n"
+                  : "set key outside top center horizontal noenhanced\n")
+      << "set key autotitle columnhead\nset xtics rotate by 30 right noenhanced\n";
+    for (size_t k = 0; k < panel.hlines.size(); ++k)
+      g << "set arrow from graph 0, first " << panel.hlines[k].value << " to graph 1, first "
+        << panel.hlines[k].value << " nohead dashtype 2 linewidth 2 linecolor rgb '"
+        << kLineColours[k % 5] << "'\n";
+    g << "plot ";
     for (size_t k = 0; k < iy.size(); ++k)
-      g << (k ? ", " : "") << data << " using " << iy[k] << (k ? "" : ":xtic(" + std::to_string(ix) + ")")
-        << " title " << Quote(spec.y[k]);
+      g << (k ? ", " : "") << data << " using " << iy[k]
+        << (k || !bottom ? "" : ":xtic(" + std::to_string(ix) + ")") << " title "
+        << Quote(panel.y[k]);
     g << "\n";
   }
+  // What one panel set must not leak into the next.
+  g << "unset title\nunset ylabel\nunset y2label\nunset logscale y\nunset y2tics\n"
+    << "set ytics mirror\nset autoscale y\nset autoscale y2\nunset arrow\n"
+    << "set style data lines\nset style fill empty\nset xtics norotate\n"
+    << "set key inside right top noenhanced box opaque\n";
+}
 
+}  // namespace
+
+std::string GnuplotScript(const PlotSpec& spec) {
+  spec.Validate();
+  const std::vector<std::string> cols = CsvHeader(spec.csv);
+  const std::function<int(const std::string&)> index = [&](const std::string& name) {
+    for (size_t i = 0; i < cols.size(); ++i)
+      if (cols[i] == name) return static_cast<int>(i) + 1;
+    std::string known;
+    for (const std::string& c : cols) known += (known.empty() ? "" : ", ") + c;
+    throw Error("plot: no column '" + name + "' in '" + spec.csv + "' (columns: " + known + ")");
+  };
+  std::vector<PlotPanel> panels = spec.subplots;
+  if (panels.empty()) panels.push_back(spec);
+  // Column bars have no x column: one bar per y column.
+  bool uses_x = false;
+  for (const PlotPanel& p : panels) uses_x = uses_x || p.kind != "columns";
+  const int ix = uses_x ? index(spec.x) : 0;
+
+  std::ostringstream g;
+  g << "set terminal pngcairo size " << spec.width << "," << spec.height
+    << " enhanced font 'Sans,10'\n"
+    << "set output " << Quote(spec.file + ".tmp") << "\n"
+    << "set datafile separator ','\n"
+    << "set grid\nset key inside right top noenhanced box opaque\n";
+  if (spec.logx) g << "set logscale x\n";
+  const std::string xlabel = Quote(spec.xlabel.empty() ? (uses_x ? spec.x : "") : spec.xlabel);
+  if (panels.size() == 1) {
+    if (!spec.title.empty()) panels.front().title = spec.title;
+    g << "set xlabel " << xlabel << " noenhanced\n";
+    WritePanel(spec, panels.front(), ix, index, false, true, g);
+  } else {
+    // Stacked panels on one x axis: fixed left and right margins so the axes line up, the
+    // x labels only under the bottom panel, heights by weight.
+    double total = 0;
+    for (const PlotPanel& p : panels) total += p.weight;
+    const double top = spec.title.empty() ? 0.97 : 0.92, bottom = 0.10;
+    g << "set multiplot" << (spec.title.empty() ? "" : " title " + Quote(spec.title) + " noenhanced")
+      << "\nset lmargin at screen 0.10\nset rmargin at screen 0.88\n";
+    double y = top;
+    for (size_t i = 0; i < panels.size(); ++i) {
+      const double h = (top - bottom) * panels[i].weight / total;
+      const bool last = i + 1 == panels.size();
+      g << "set tmargin at screen " << y << "\nset bmargin at screen " << y - h + 0.01 << "\n";
+      if (last) {
+        g << "set format x\nset xlabel " << xlabel << " noenhanced\n";
+      } else {
+        g << "set format x ''\nunset xlabel\n";
+      }
+      WritePanel(spec, panels[i], ix, index, true, last, g);
+      y -= h;
+    }
+    g << "unset multiplot\n";
+  }
+  g << "unset output\n";
+  return g.str();
+}
+
+void Plot(const PlotSpec& spec) {
+  if (!HaveGnuplot()) throw Error("plot: gnuplot not found: install Debian's gnuplot-nox");
+  const std::string text = GnuplotScript(spec);
   char script[] = "/tmp/clampsim_plot_XXXXXX";
   const int fd = mkstemp(script);
   if (fd < 0) throw Error("plot: cannot create a temporary gnuplot script");
   close(fd);
   {
     std::ofstream out(script);
-    out << g.str();
+    out << text;
   }
   const std::string cmd = std::string("gnuplot ") + script + " 2>" + script + ".err";
   const int rc = std::system(cmd.c_str());
@@ -118,9 +290,15 @@ void Plot(const PlotSpec& spec) {
   }
   std::remove(script);
   std::remove((std::string(script) + ".err").c_str());
-  if (rc != 0) throw Error("plot: gnuplot failed writing '" + spec.file + "': " + err);
-  std::ifstream check(spec.file, std::ios::binary);
-  if (!check) throw Error("plot: gnuplot wrote no file '" + spec.file + "'");
+  const std::string tmp = spec.file + ".tmp";
+  if (rc != 0) {
+    std::remove(tmp.c_str());
+    throw Error("plot: gnuplot failed writing '" + spec.file + "': " + err);
+  }
+  if (!std::ifstream(tmp, std::ios::binary))
+    throw Error("plot: gnuplot wrote no file '" + spec.file + "'" + (err.empty() ? "" : ": " + err));
+  if (std::rename(tmp.c_str(), spec.file.c_str()) != 0)
+    throw Error("plot: cannot rename '" + tmp + "' to '" + spec.file + "'");
 }
 
 }  // namespace clampsim::render

@@ -21,7 +21,9 @@ void WritePng(const Image& image, const std::string& path) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3)
     throw Error("png: image '" + path + "' has an inconsistent size");
-  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "wb"));
+  // Written under a temporary name and renamed: a reader never sees half an image.
+  const std::string tmp = path + ".tmp";
+  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(tmp.c_str(), "wb"));
   if (!f) throw Error("png: cannot write '" + path + "'");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -43,6 +45,8 @@ void WritePng(const Image& image, const std::string& path) {
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   if (std::fflush(f.get()) != 0) throw Error("png: failed writing '" + path + "'");
+  f.reset();
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw Error("png: cannot rename to '" + path + "'");
 }
 
 Image ReadPng(const std::string& path) {

@@ -110,7 +110,18 @@ void Camera::Validate() const {
     throw Error("camera: fov must lie in (1, 170) degrees, got " + std::to_string(fov_deg));
 }
 
-std::vector<std::string> CameraNames() { return {"front", "side", "top", "iso"}; }
+std::vector<std::string> CameraNames() { return {"auto", "front", "side", "top", "iso"}; }
+
+Camera FocusCamera(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double fov_deg) {
+  Camera c;
+  c.fov_deg = fov_deg;
+  c.target = (lo + hi) / 2;
+  const double r = std::max(0.5 * (hi - lo).norm(), kMinFocusRadius);
+  // From the iso direction, the focus sphere with a 30% margin in the vertical field of view.
+  const Eigen::Vector3d dir = Eigen::Vector3d(-0.5, -1, 0.7).normalized();
+  c.eye = c.target + 1.3 * r / std::sin(fov_deg * M_PI / 360) * dir;
+  return c;
+}
 
 Camera NamedCamera(const std::string& name, const SceneView& view, double fov_deg) {
   Eigen::Vector3d lo, hi;
@@ -121,6 +132,13 @@ Camera NamedCamera(const std::string& name, const SceneView& view, double fov_de
   c.fov_deg = fov_deg;
   c.target = centre;
   Eigen::Vector3d dir;
+  if (name == "auto") {
+    // The end-effector, the body parts and the contacts; without any of them (a scene with
+    // no robot or body part) the iso view.
+    Eigen::Vector3d f_lo, f_hi;
+    if (!FocusBounds(view, &f_lo, &f_hi)) return NamedCamera("iso", view, fov_deg);
+    return FocusCamera(f_lo, f_hi, fov_deg);
+  }
   if (name == "front") {
     dir = Eigen::Vector3d::UnitX();
   } else if (name == "side") {
@@ -201,8 +219,10 @@ Image Render(const SceneView& view, const Camera& camera, int width, int height)
 
   // Opaque solids, then translucent ones without depth writes, then overlays on top.
   std::vector<const DrawItem*> opaque, translucent, on_top;
-  for (const DrawItem& it : view.items)
+  for (const DrawItem& it : view.items) {
+    if (!(it.rgba(3) > 0)) continue;  // framed only (contact points without the overlay)
     (it.on_top ? on_top : it.rgba(3) < 1 ? translucent : opaque).push_back(&it);
+  }
   DrawItems(view, opaque);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
@@ -212,6 +232,20 @@ Image Render(const SceneView& view, const Camera& camera, int width, int height)
   glPolygonOffset(1.0f, 4.0f);
   DrawItems(view, translucent);
   glDisable(GL_POLYGON_OFFSET_FILL);
+  // Force arrows again where a solid hides them (depth greater than what is drawn), faint.
+  std::vector<DrawItem> ghosts;
+  for (const DrawItem* it : opaque)
+    if (it->ghost_hidden) {
+      ghosts.push_back(*it);
+      ghosts.back().rgba(3) = 0.5;
+    }
+  if (!ghosts.empty()) {
+    std::vector<const DrawItem*> ghost_ptrs;
+    for (const DrawItem& g : ghosts) ghost_ptrs.push_back(&g);
+    glDepthFunc(GL_GREATER);
+    DrawItems(view, ghost_ptrs);
+    glDepthFunc(GL_LEQUAL);
+  }
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   glClear(GL_DEPTH_BUFFER_BIT);

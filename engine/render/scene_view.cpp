@@ -1,5 +1,6 @@
 #include "render/scene_view.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -108,76 +109,134 @@ TriangleMesh ArrowMesh(double length, double r) {
 }
 
 void AddRobot(const sim::Simulation& sim, const Eigen::VectorXd& q, const Eigen::Vector4d& rgba,
-              SceneView* view) {
+              SceneView* view, bool focus_end_effector) {
   const robot::RobotDescription& desc = sim.model().description();
-  for (int l = 0; l < static_cast<int>(desc.links.size()); ++l) {
+  const int n = static_cast<int>(desc.links.size());
+  for (int l = 0; l < n; ++l) {
     const robot::LinkDescription& link = desc.links[l];
     const Eigen::Isometry3d X_WL = sim.model().CalcLinkPose(l, q);
+    const bool focus = focus_end_effector && l >= n - 2;
     if (!link.mesh_paths.empty()) {
-      for (size_t k = 0; k < link.mesh_paths.size(); ++k)
-        view->items.push_back({CachedMesh(link.mesh_paths[k]), X_WL * link.X_LM[k], rgba});
+      for (size_t k = 0; k < link.mesh_paths.size(); ++k) {
+        DrawItem d{CachedMesh(link.mesh_paths[k]), X_WL * link.X_LM[k], rgba};
+        d.focus = focus;
+        view->items.push_back(d);
+      }
     } else {
-      for (const auto& c : link.collisions)
-        view->items.push_back({CollisionMesh(c), X_WL * c.X_LG, rgba});
+      for (const auto& c : link.collisions) {
+        DrawItem d{CollisionMesh(c), X_WL * c.X_LG, rgba};
+        d.focus = focus;
+        view->items.push_back(d);
+      }
     }
   }
 }
 
+double ContactForceOn(const std::vector<contact::PairReport>& contacts, const std::string& name) {
+  if (name.empty()) {
+    double f = 0;
+    for (const contact::PairReport& c : contacts) f += c.f_C_W.norm();
+    return f;
+  }
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  for (const contact::PairReport& c : contacts)
+    if (c.part == name) f += c.f_C_W;
+  return f.norm();
+}
+
+SceneFrame CaptureFrame(sim::Simulation& sim, const Overlays& overlays,
+                        const std::vector<contact::PairReport>* contacts) {
+  SceneFrame frame;
+  frame.t = sim.time();
+  if (sim.has_robot()) frame.q = sim.q();
+  for (const sim::BodyPartSpec& b : sim.body_parts())
+    frame.p_WP.push_back(sim.BodyPartPosition(b.name));
+  frame.contacts = contacts ? *contacts : sim.Contacts();
+  if (overlays.clamp && sim.clamp_monitor() != nullptr) {
+    const sim::ClampMonitor& m = *sim.clamp_monitor();
+    for (int l = 0; l < static_cast<int>(m.links().size()); ++l) {
+      clamp::Obb a, b;
+      if (m.DangerousBoxes(l, &a, &b)) frame.danger_boxes.emplace_back(a, b);
+    }
+  }
+  if (overlays.target && sim.has_robot() && sim.controller() != nullptr) {
+    const Eigen::VectorXd q_d = sim.controller()->target(sim.time());
+    if (q_d.size() == sim.model().num_dofs()) frame.q_d = q_d;
+  }
+  return frame;
+}
+
 SceneView BuildSceneView(sim::Simulation& sim, const Overlays& overlays) {
+  return BuildSceneView(sim, CaptureFrame(sim, overlays), overlays);
+}
+
+SceneView BuildSceneView(const sim::Simulation& sim, const SceneFrame& frame,
+                         const Overlays& overlays) {
   SceneView view;
-  if (sim.has_robot()) AddRobot(sim, sim.q(), kRobotColour, &view);
+  if (sim.has_robot() && frame.q.size() > 0) AddRobot(sim, frame.q, kRobotColour, &view, true);
   for (const contact::EnvironmentPart& p : sim.environment()) {
     const bool plane = p.shape.type == contact::ShapeType::kPlane;
     DrawItem item{ShapeMesh(p.shape), p.X_WP, plane ? kFloorColour : kEnvironmentColour};
     item.unbounded = plane;
     view.items.push_back(item);
   }
-  for (const sim::BodyPartSpec& b : sim.body_parts()) {
+  for (size_t i = 0; i < sim.body_parts().size(); ++i) {
+    const sim::BodyPartSpec& b = sim.body_parts()[i];
     Eigen::Isometry3d X_WP = b.X_WP;  // sprung parts translate only
-    X_WP.translation() = sim.BodyPartPosition(b.name);
-    view.items.push_back({ShapeMesh(b.item.shape), X_WP, kBodyPartColour});
+    if (i < frame.p_WP.size()) X_WP.translation() = frame.p_WP[i];
+    DrawItem d{ShapeMesh(b.item.shape), X_WP, kBodyPartColour};
+    d.focus = true;
+    view.items.push_back(d);
   }
   if (overlays.zones) {
     for (const scene::Zone& z : sim.zones())
       view.items.push_back({BoxMesh(z.size), z.X_WZ, kZoneColour});
   }
-  if (overlays.clamp && sim.clamp_monitor() != nullptr) {
-    const sim::ClampMonitor& m = *sim.clamp_monitor();
-    for (int l = 0; l < static_cast<int>(m.links().size()); ++l) {
-      clamp::Obb a, b;
-      if (!m.DangerousBoxes(l, &a, &b)) continue;
-      for (const clamp::Obb& box : {a, b}) {
-        Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-        X_WB.linear() = box.R_WB;
-        X_WB.translation() = box.p_WBo;
-        // A leaf can be flat (on a face): at least 2 mm thick so that it shows.
-        DrawItem d{BoxMesh((2 * box.half).cwiseMax(2e-3)), X_WB, kClampColour};
-        d.on_top = true;
-        view.items.push_back(d);
-      }
-    }
-  }
-  if (overlays.target && sim.has_robot() && sim.controller() != nullptr) {
-    const Eigen::VectorXd q_d = sim.controller()->target(sim.time());
-    if (q_d.size() == sim.model().num_dofs()) AddRobot(sim, q_d, kGhostColour, &view);
-  }
-  if (overlays.contacts && sim.has_robot()) {
-    static const MeshPtr dot = std::make_shared<TriangleMesh>(geometry::MakeCapsule(
-        Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.008, 16, 4));
-    for (const contact::PairReport& c : sim.Contacts()) {
-      DrawItem d{dot, Eigen::Isometry3d(Eigen::Translation3d(c.p_WC)), kContactColour};
+  for (const auto& [a, b] : frame.danger_boxes) {
+    for (const clamp::Obb& box : {a, b}) {
+      Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+      X_WB.linear() = box.R_WB;
+      X_WB.translation() = box.p_WBo;
+      // A leaf can be flat (on a face): at least 2 mm thick so that it shows.
+      DrawItem d{BoxMesh((2 * box.half).cwiseMax(2e-3)), X_WB, kClampColour};
       d.on_top = true;
       view.items.push_back(d);
+    }
+  }
+  if (frame.q_d.size() > 0 && sim.has_robot()) AddRobot(sim, frame.q_d, kGhostColour, &view);
+  // Contact points are framed by the "auto" camera even when not drawn.
+  static const MeshPtr dot = std::make_shared<TriangleMesh>(geometry::MakeCapsule(
+      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.008, 16, 4));
+  for (const contact::PairReport& c : frame.contacts) {
+    DrawItem d{dot, Eigen::Isometry3d(Eigen::Translation3d(c.p_WC)), kContactColour};
+    d.on_top = true;  // a point on the surface between two solids: shown through them
+    d.focus = true;
+    if (!overlays.contacts) d.rgba(3) = 0;  // framed, not drawn
+    view.items.push_back(d);
+  }
+  if (overlays.contacts) {
+    // Arrows fit what the auto camera frames: the largest at most half its radius.
+    const double radius = FocusRadius(view);
+    double f_max = 0;
+    for (const contact::PairReport& c : frame.contacts) f_max = std::max(f_max, c.f_C_W.norm());
+    const double scale = overlays.arrow_scale > 0
+                             ? overlays.arrow_scale
+                             : (f_max > 0 ? std::min(2e-3, 0.5 * radius / f_max) : 2e-3);
+    const double r = std::clamp(0.02 * radius, 0.003, 0.008);  // shaft radius, m
+    for (const contact::PairReport& c : frame.contacts) {
       const double f = c.f_C_W.norm();
-      const double length = f * overlays.arrow_scale;
+      const double length = f * scale;
       if (!(length > 1e-4)) continue;
-      // Frame A: z along the force on the link, at the contact point.
+      // Frame A: z along the force on the link, at the contact point. Depth-tested.
       Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
       X_WA.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), c.f_C_W / f)
                           .toRotationMatrix();
       X_WA.translation() = c.p_WC;
-      DrawItem a{std::make_shared<TriangleMesh>(ArrowMesh(length, 0.004)), X_WA, kContactColour};
-      a.on_top = true;
+      DrawItem a{std::make_shared<TriangleMesh>(ArrowMesh(length, r)), X_WA, kContactColour};
+      a.unbounded = true;  // not part of the named cameras' framing
+      // The arrow starts at the contact, so part of it is always inside one of the two
+      // solids: that part is drawn faint, not hidden and not over everything.
+      a.ghost_hidden = true;
       view.items.push_back(a);
     }
   }
@@ -187,11 +246,38 @@ SceneView BuildSceneView(sim::Simulation& sim, const Overlays& overlays) {
         sim.options().out_dir.empty() ? sim.options().script : sim.options().out_dir;
     std::string run = fs::path(named).filename().string();
     if (run.empty()) run = fs::path(named).parent_path().filename().string();
-    char t[64];
-    std::snprintf(t, sizeof t, "t = %.3f s", sim.time());
+    double force = 0;
+    if (sim.body_parts().empty()) {
+      force = ContactForceOn(frame.contacts, "");
+    } else {
+      for (const sim::BodyPartSpec& b : sim.body_parts())
+        force = std::max(force, ContactForceOn(frame.contacts, b.name));
+    }
+    char t[96];
+    std::snprintf(t, sizeof t, "t = %.3f s  F = %.1f N", frame.t, force);
     view.label = std::string(t) + (run.empty() ? "" : "  " + run);
   }
   return view;
+}
+
+double FocusRadius(const SceneView& view) {
+  Eigen::Vector3d lo, hi;
+  if (!FocusBounds(view, &lo, &hi)) return 0.5;
+  return std::max(0.5 * (hi - lo).norm(), kMinFocusRadius);
+}
+
+bool FocusBounds(const SceneView& view, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
+  *lo = Eigen::Vector3d::Constant(1e30);
+  *hi = Eigen::Vector3d::Constant(-1e30);
+  for (const DrawItem& it : view.items) {
+    if (!it.focus) continue;
+    for (const Eigen::Vector3d& v : it.mesh->vertices) {
+      const Eigen::Vector3d p = it.X_WM * v;
+      *lo = lo->cwiseMin(p);
+      *hi = hi->cwiseMax(p);
+    }
+  }
+  return lo->x() <= hi->x();
 }
 
 }  // namespace clampsim::render

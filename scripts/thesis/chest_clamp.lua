@@ -15,7 +15,7 @@
 --   clampsim run scripts/thesis/chest_clamp.lua [--set duration=6] [--set coarse=true]
 --     [--set target_y=-0.12]
 -- summary.json: chest_clamp.<law>.{t_flag, t_contact, t_freed, freed, peak_force_N,
--- steady_force_N, stab_active_s, chest_dy_m, flange_dy_m} (t_* in s, -1 for never; freed 1/0:
+-- steady_force_N, stab_active_s, chest_dy_m, flange_dy_m} (t_* in s, null for never; freed 1/0:
 -- the chest carried no force over the last 0.5 s after contact; steady: mean force over the last
 -- 0.5 s); each run's log.csv holds ctl.stab_active, the contact force, the flange, the
 -- controlled point and the chest's position.
@@ -53,7 +53,7 @@ local function run(law)
   if law == "ccic" then options.stability = true end
   local ctl = panda:controller(law, options)
   ctl:targets{ { xyz = p0, duration = 0.2 }, { xyz = { 0.50, target_y, p0[3] } } }
-  sim:log{ "t", "x_flange", "contact.chest.force", "ctl.f_max", "ctl.clamping", "ctl.contact",
+  sim:log{ "t", "x_flange", "contact.chest.force", "ctl.f_max", "ctl.clamping", "ctl.contact", "ctl.clamping_contact",
            "ctl.stab_active", "ctl.f_c_norm", "ctl.f_c", "ctl.p", "ctl.x", "danger.link7", every = 0.002 }
   local chest_rest = chest:position()
   local r = { t_flag = -1, t_contact = -1, t_freed = -1, peak_force_N = 0, stab_active_s = 0 }
@@ -96,7 +96,12 @@ end
 
 for _, law in ipairs{ "ccic", "comparative" } do
   local r, link = run(law)
-  for k, v in pairs(r) do summary:record("chest_clamp." .. law .. "." .. k, v) end
+  -- Event times that never happened (-1 while running) are recorded as nil: null in
+  -- summary.json, an empty cell in results.csv.
+  for k, v in pairs(r) do
+    if k:sub(1, 2) == "t_" and v < 0 then v = nil end
+    summary:record("chest_clamp." .. law .. "." .. k, v)
+  end
   print(("%-11s flag %.3f s, contact %.3f s, %s, peak %.1f N, last 0.5 s %.1f N, stability controller "
          .. "active %.3f s, chest moved (%.3f, %.3f) m, flange y %.3f m, last touched by %s")
         :format(law, r.t_flag, r.t_contact, r.freed == 1 and ("freed at %.3f s"):format(r.t_freed) or "not freed",

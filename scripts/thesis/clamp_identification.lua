@@ -45,6 +45,9 @@ local segment = duration / #waypoints
 for k, w in ipairs(waypoints) do
   rec:at((k - 1) * segment, function() ctl:set_target(w, 0.9 * segment) end)
 end
+-- Fig. 3.4: the robot among the shapes halfway along the recorded trajectory (the whole scene).
+rec:snapshot{ at = duration / 2, file = out:out_dir() .. "/fig_3_4.png", camera = "iso",
+              overlays = { "label" } }
 local qs, qdots, contacts = {}, {}, 0
 rec:every(1e-3, function(s)
   qs[#qs + 1] = panda:q()
@@ -98,8 +101,26 @@ local columns = { "zone", "set", "mean_us", "std_us", "p99_us", "max_us", "check
                   "none", "direction", "link_normals", "env_normals", "d_min", "d_max",
                   "flagged_steps" }
 local pooled = {}  -- evaluation times of both zones, per set
+-- A CSV whose first column is a text label (write_csv holds numbers only): written to a
+-- temporary name in the output folder and renamed.
+local bar_columns = { "set", "mean_us", "std_us", "max_us", "checks_mean", "none", "direction",
+                      "link_normals", "env_normals", "d_min", "d_max" }
+local function write_labelled_csv(name, columns, rows)
+  local path = out:out_dir() .. "/" .. name
+  local f = assert(io.open(path .. ".tmp", "w"))
+  f:write(table.concat(columns, ","), "\n")
+  for _, row in ipairs(rows) do
+    local cells = { row[1] }
+    for i = 2, #row do cells[i] = ("%.9g"):format(row[i]) end
+    f:write(table.concat(cells, ","), "\n")
+  end
+  f:close()
+  assert(os.rename(path .. ".tmp", path))
+end
+local bars_by_zone = {}
 for zi, zone in ipairs(zones) do
   local timelines = {}
+  local bars = {}
   for si, set in ipairs(sets) do
     local sim = clampsim.new{ dt = 1e-3, duration = 0, out = "" }
     panda_scene(sim)
@@ -134,7 +155,11 @@ for zi, zone in ipairs(zones) do
     local _, _, cpu_p99, cpu_max = stats(r.cpu_us)
     out:record(key .. ".cpu_p99_us", cpu_p99)
     out:record(key .. ".cpu_max_us", cpu_max)
+    bars[#bars + 1] = { set.key, mean, std, max, checks, r.eoc.none / n, r.eoc.direction / n,
+                        r.eoc.link_normals / n, r.eoc.env_normals / n, r.eoc.d_min / n,
+                        r.eoc.d_max / n }
   end
+  bars_by_zone[zone.key] = bars
   -- Algorithm 2 against Algorithm 1 on the same trees: never "safe" where Algorithm 1 finds
   -- danger (missed must be 0); steps where only the cached pair flags are counted (extra).
   local a1, a2 = timelines["9_nosort_sat_novel"], timelines["9_sort_sat_novel"]
@@ -212,4 +237,14 @@ end
 out:record("clamp_identification.configurations", #qs)
 out:record("clamp_identification.contact_samples", contacts)
 out:write_csv("clamp_identification.csv", columns, rows)
+-- The bar figures' tables (Figs. 3.5-3.7, 3.16), one row per set named by its key; bars_vel_*
+-- holds the depth-9 sorted sets with and without the velocity EOCs.
+for key, bars in pairs(bars_by_zone) do
+  write_labelled_csv("bars_" .. key .. ".csv", bar_columns, bars)
+  local vel = {}
+  for _, row in ipairs(bars) do
+    if row[1]:match("^9_sort_") then vel[#vel + 1] = row end
+  end
+  write_labelled_csv("bars_vel_" .. key .. ".csv", bar_columns, vel)
+end
 out:run()

@@ -47,6 +47,11 @@ local function run(object, law, mismatch)
                                     stiffness = 500 })
   end
   panda:set_q(home)
+  -- Fig. 3.33 (a): the end-effector on the chest, at the chest's peak force.
+  if name == "chest_ccic_exact" then
+    sim:snapshot{ on = "peak_force", part = "chest", file = out_root .. "/fig_3_33.png",
+                  overlays = { "contacts", "label" } }
+  end
   local options = { contact_point = contact_point }
   if law == "comparative" and v_max_dynamic > 0 then options.v_max_dynamic = v_max_dynamic end
   if mismatch then
@@ -131,6 +136,7 @@ end
 local rows = {}
 for i, e in ipairs(results) do
   for key, value in pairs(e.r) do
+    if key == "t_contact" and value < 0 then value = nil end  -- never touched: null
     summary:record(("%s.%s.%s.%s"):format(e.object, e.law, e.model, key), value)
   end
   rows[#rows + 1] = { i, e.r.peak_N, e.r.steady_mean_N, e.r.steady_min_N, e.r.steady_max_N,

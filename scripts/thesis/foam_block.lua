@@ -48,6 +48,18 @@ for _, run in ipairs(runs) do
   panda:set_q(run.start)
   local ctl = panda:controller("joint_impedance", { q_d = run.start })
   sim:at(0.2, function() ctl:set_target(run.goal, 2.5) end)
+  -- Snapshots (registered before the callback that stops the run at the first contact):
+  -- side: the set-up (Fig. 3.29) and the monitor's first flagged leaf pair (our counterpart of
+  -- Fig. 3.13's boxes); head_on: the start pose and the strike (Fig. 3.31 a, b).
+  local figure = out:out_dir() .. "/"
+  if run.key == "side" then
+    sim:snapshot{ at = 0, file = figure .. "fig_3_29.png", overlays = { "label" } }
+    sim:snapshot{ on = "clamp", file = figure .. "fig_3_13.png", overlays = { "clamp", "label" } }
+  else
+    sim:snapshot{ at = 0, file = figure .. "fig_3_31a.png", overlays = { "label" } }
+    sim:snapshot{ on = "contact", part = "foam", file = figure .. "fig_3_31b.png",
+                  overlays = { "contacts", "label" } }
+  end
   local t_flag, t_contact, p_flag, p_contact, rows = nil, nil, nil, nil, {}
   sim:every(1e-3, function(s)
     local danger = s:clamp_state().links.panda_link7.danger
@@ -77,6 +89,10 @@ for _, run in ipairs(runs) do
     print(("%-8s flagged at %.3f s, first contact at %.3f s: %.0f ms and %.1f mm earlier")
           :format(run.key, t_flag, t_contact, 1e3 * (t_contact - t_flag), 1e3 * travel))
   else
+    -- Never flagged: null in summary.json (an empty cell in results.csv).
+    out:record(key .. ".t_flag", nil)
+    out:record(key .. ".lead_s", nil)
+    out:record(key .. ".travel_m", nil)
     print(("%-8s first contact at %.3f s, never flagged"):format(run.key, t_contact))
   end
 end

@@ -16,7 +16,7 @@
 -- times clamping_ccic both ways).
 -- summary.json: hand_clamp.<scene>.<law>.{t_flag, t_contact, lead_s, t_fmax_switch,
 -- f_max_at_contact, peak_force_N, steady_force_N, steady_min_N, steady_max_N, limit_N, rtf}
--- (t_* in s, -1 for never); each run's time series is in <scene>_<law>/log.csv.
+-- (t_* in s, null for never); each run's time series is in <scene>_<law>/log.csv.
 local duration = clampsim.param("duration", 5)
 local monitor_on = clampsim.param("monitor", true)
 local only = clampsim.param("only", "")
@@ -66,7 +66,7 @@ local function run(scene_name, law)
   local p0 = panda:fk("panda_link8").xyz
   local goal = { 0.70, p0[2], p0[3] }
   ctl:targets{ { xyz = p0, duration = t_start }, { xyz = goal } }
-  local signals = { "t", "x_flange", "contact.hand.force", "ctl.f_max", "ctl.clamping", "ctl.contact",
+  local signals = { "t", "x_flange", "contact.hand.force", "ctl.f_max", "ctl.clamping", "ctl.contact", "ctl.clamping_contact",
                     "ctl.f_c_norm", "ctl.x", every = 0.002 }
   if monitor_on then
     signals[#signals + 1] = "danger.link7"
@@ -122,8 +122,15 @@ for _, scene_name in ipairs{ "clamping", "free" } do
     ::continue::
   end
 end
+-- Times of events that never happened (and figures taken at them) are -1 while running; they
+-- are recorded as nil: null in summary.json, an empty cell in results.csv.
+local at_events = { t_flag = true, t_contact = true, t_fmax_switch = true, f_max_at_contact = true,
+                    lead_s = true }
 for _, e in ipairs(results) do
-  for k, v in pairs(e.r) do summary:record(e.key .. "." .. k, v) end
+  for k, v in pairs(e.r) do
+    if at_events[k] and v < 0 then v = nil end
+    summary:record(e.key .. "." .. k, v)
+  end
 end
 summary:record("monitor", monitor_on and 1 or 0)
 summary:run()

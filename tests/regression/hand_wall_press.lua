@@ -49,5 +49,5 @@ end
 -- Golden figures (tests/regression/goldens/hand_wall_press.json).
 sim:record("iso.contacts", #iso.contacts)
 sim:record("iso.peak_force_N", peak)
-sim:record("iso.t_first_contact", first.t_start or -1)
+sim:record("iso.t_first_contact", first.t_start)  -- nil (null): never
 sim:record("iso.pass", iso.pass and 1 or 0)

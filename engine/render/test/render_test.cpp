@@ -143,9 +143,11 @@ INSTANTIATE_TEST_SUITE_P(Overlays, GoldenTest,
 TEST(Render, OverlaysChangeTheImage) {
   auto s = MakeScene();
   ASSERT_FALSE(s->Contacts().empty());  // the scene has its contact
-  const Image plain = RenderScene(*s, {});
+  // The auto camera: the contact's arrow is depth-tested, and at the whole-scene framing of a
+  // 160x120 image it is a few pixels.
+  const Image plain = RenderScene(*s, {}, "auto");
   for (const std::string kind : {"zones", "contacts", "target", "label"})
-    EXPECT_GT(DifferingFraction(plain, RenderScene(*s, {kind}), 12), 0.001) << kind;
+    EXPECT_GT(DifferingFraction(plain, RenderScene(*s, {kind}, "auto"), 12), 0.001) << kind;
 }
 
 TEST(Render, TwiceGivesIdenticalPngBytes) {
@@ -235,6 +237,62 @@ TEST(Render, BuildingAViewDoesNotChangeTheState) {
   }
   EXPECT_EQ(a->q(), b->q());
   EXPECT_EQ(a->theta(), b->theta());
+}
+
+// Tests that the "auto" camera frames the focus (end-effector, body part, contact) with a
+// margin: every corner of the focus box projects inside the image, and the focus fills more
+// of it than under the whole-scene iso camera.
+TEST(Render, AutoCameraFramesTheFocusWithAMargin) {
+  auto s = MakeScene();
+  SceneView view = BuildSceneView(*s, Overlays::FromNames({"contacts"}));
+  // A 1.6 m wall behind the robot, as in the thesis' scenes: the iso camera frames it too.
+  view.items.push_back({BoxMesh(Eigen::Vector3d(0.1, 1.6, 1.6)),
+                        Eigen::Isometry3d(Eigen::Translation3d(0.9, 0, 0.8)),
+                        Eigen::Vector4d(0.7, 0.7, 0.6, 1)});
+  Eigen::Vector3d lo, hi;
+  ASSERT_TRUE(FocusBounds(view, &lo, &hi));
+  const Camera autocam = NamedCamera("auto", view), iso = NamedCamera("iso", view);
+  // The focus box's half-diagonal as seen from each eye, as a fraction of the half field of
+  // view: the pinhole projection of the box's corners.
+  auto extent = [&](const Camera& c) {
+    const Eigen::Vector3d f = (c.target - c.eye).normalized();
+    const Eigen::Vector3d r = f.cross(c.up).normalized(), u = r.cross(f);
+    const double t = std::tan(c.fov_deg * M_PI / 360), aspect = double(kW) / kH;
+    double worst = 0;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d p((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
+                              (k & 4) ? hi.z() : lo.z());
+      const Eigen::Vector3d d = p - c.eye;
+      const double depth = d.dot(f);
+      EXPECT_GT(depth, 0);
+      worst = std::max({worst, std::abs(d.dot(u)) / (depth * t),
+                        std::abs(d.dot(r)) / (depth * t * aspect)});
+    }
+    return worst;
+  };
+  const double a = extent(autocam);
+  EXPECT_LT(a, 0.95);  // inside the image, with a margin
+  EXPECT_GT(a, 0.3);   // and not a few pixels
+  EXPECT_GT(a, 1.5 * extent(iso));
+}
+
+// Tests that automatic force arrows fit what the auto camera frames (at most half its focus
+// radius, whatever the force) and are depth-tested like solids, not drawn over them.
+TEST(Render, AutomaticArrowsFitTheFrameAndAreDepthTested) {
+  auto s = MakeScene();
+  const SceneView view = BuildSceneView(*s, Overlays::FromNames({"contacts"}));
+  const double radius = FocusRadius(view);
+  int arrows = 0;
+  for (const DrawItem& it : view.items) {
+    if (!it.unbounded || it.rgba != Eigen::Vector4d(0.90, 0.10, 0.10, 1)) continue;
+    ++arrows;
+    EXPECT_FALSE(it.on_top);
+    double length = 0;
+    for (const Eigen::Vector3d& v : it.mesh->vertices) length = std::max(length, v.z());
+    EXPECT_LE(length, 0.5 * radius + 1e-9);
+    EXPECT_GT(length, 0.01);
+  }
+  EXPECT_GT(arrows, 0);
 }
 
 }  // namespace

@@ -150,5 +150,64 @@ TEST_F(SnapshotScript, RenderModeRendersTheSetUpWithoutRunning) {
                fs::file_size(dir_ / "render" / "log.csv") > 1000);
 }
 
+// Tests that on = "peak_force" draws the frame of the body part's own peak (by default the
+// part with the largest peak; part = names one), on = "contact" the part's first contact, that
+// both are drawn after the run, and that the drawing time is recorded as render_s.
+TEST_F(SnapshotScript, EventSnapshotsShowThePartsOwnPeakAndContact) {
+  const std::string script = Write("peak.lua", R"lua(
+local sim = clampsim.new{ duration = 1.6 }
+local panda = sim:robot("robots/panda/panda.urdf")
+sim:environment("environments/wall.lua")
+sim:bodypart("m_hand", { name = "hand", pose = { xyz = { 0.534, 0, 0.60 }, rpy = { 0, math.pi / 2, 0 } } })
+local home = { 0, -math.pi / 4, 0, -3 * math.pi / 4, 0, math.pi / 2, math.pi / 4 }
+panda:set_q(home)
+local ctl = panda:controller("joint_impedance", { q_d = home })
+sim:at(0.2, function() ctl:set_target({ 0, 0.2, 0, -1.6, 0, 1.8, math.pi / 4 }, 1.0) end)
+local o = { "contacts", "label" }
+sim:snapshot{ on = "peak_force", file = "peak.png", width = 160, height = 120, overlays = o }
+sim:snapshot{ on = "peak_force", part = "wall", file = "peak_wall.png", width = 160, height = 120 }
+sim:snapshot{ on = "contact", part = "hand", file = "contact_hand.png", width = 160, height = 120 }
+-- The independent record: each part's summed force at every step, and its first contact.
+local best, first = { hand = { f = 0 }, wall = { f = 0 } }, nil
+sim:every(1e-3, function(s)
+  local sum = { hand = { 0, 0, 0 }, wall = { 0, 0, 0 } }
+  for _, c in ipairs(s:contacts()) do
+    local v = sum[c.part]
+    if v then for k = 1, 3 do v[k] = v[k] + c.f_C_W[k] end end
+    if c.part == "hand" and not first then first = s:time() end
+  end
+  for name, v in pairs(sum) do
+    local f = math.sqrt(v[1] ^ 2 + v[2] ^ 2 + v[3] ^ 2)
+    if f > best[name].f then best[name] = { f = f, t = s:time() } end
+  end
+end)
+sim:run()
+assert(best.hand.f > 10 and best.wall.f > 10, "the hand is not clamped")
+local by_file = {}
+for _, r in ipairs(sim:rendered()) do by_file[r.file:match("[^/]+$")] = r end
+local p, w, c = by_file["peak.png"], by_file["peak_wall.png"], by_file["contact_hand.png"]
+assert(p and w and c, "not every snapshot was drawn")
+assert(p.part == "hand" and p.t == best.hand.t and math.abs(p.force - best.hand.f) < 1e-9 * best.hand.f,
+       ("peak.png: %s at %g s (%g N), the hand's peak at %g s (%g N)"):format(p.part, p.t, p.force, best.hand.t, best.hand.f))
+assert(w.part == "wall" and w.t == best.wall.t, ("peak_wall.png at %g s, the wall's peak at %g s"):format(w.t, best.wall.t))
+assert(c.part == "hand" and c.t == first, ("contact_hand.png at %g s, first contact at %g s"):format(c.t, first))
+assert(sim:render_time() > 0 and sim:result("render_s") == sim:render_time(), "render_s not recorded")
+)lua");
+  EXPECT_EQ(Run(script, "peak"), "");
+  for (const std::string f : {"peak.png", "peak_wall.png", "contact_hand.png"})
+    EXPECT_TRUE(fs::exists(dir_ / "peak" / f)) << f;
+  // An unknown part is named with the valid ones.
+  const std::string bad = Write("bad_part.lua",
+      "local sim = clampsim.new{ duration = 0.01 }\n"
+      "sim:robot('robots/panda/panda.urdf')\n"
+      "sim:environment('environments/wall.lua')\n"
+      "sim:snapshot{ on = 'peak_force', part = 'head', file = 'a.png' }\n");
+  const std::string message = Run(bad, "bad_part");
+  EXPECT_NE(message.find("part = 'head': no body part or environment part of that name (body "
+                         "parts: none; environment parts: "),
+            std::string::npos)
+      << message;
+}
+
 }  // namespace
 }  // namespace clampsim::lua
