@@ -431,7 +431,7 @@ void FlushRenders(ScriptContext& context, sim::Simulation& sim) {
       job->best_force.clear();
       job->fired = true;  // drawn: a later flush has nothing to say
     } else if ((job->trigger == "contact" || job->trigger == "peak_force") && !job->fired &&
-               job->frames.empty()) {
+               job->frames.empty() && !context.render.active()) {  // not run when rendering
       std::fprintf(stderr, "clampsim: sim:snapshot %s: no contact%s during the run: not written\n",
                    job->spec.file.c_str(), job->part.empty() ? "" : (" on '" + job->part + "'").c_str());
       job->fired = true;  // said once
