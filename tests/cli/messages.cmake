@@ -40,4 +40,18 @@ run_script(nan_record "local sim = clampsim.new{ duration = 0 }\nsim:record('x',
 if(r EQUAL 0 OR NOT r_out MATCHES "sim:record\\('x'\\): the value is nan; record nil for \"never\"")
   message(FATAL_ERROR "a NaN record is not an error:\n${r_out}")
 endif()
+# 4. In a sweep, "never" is an empty cell of results.csv.
+file(WRITE ${OUT}/never_sweep/never.lua "local sim = clampsim.new{ duration = 0 }\nlocal k = clampsim.param('k', 1)\nsim:record('t_flag', k == 1 and 0.25 or nil)\nsim:record('k', k)\nsim:run()\n")
+file(WRITE ${OUT}/never_sweep/sweep.lua "return { script = 'never.lua', grid = { k = { 1, 2 } } }\n")
+execute_process(COMMAND ${EXE} batch ${OUT}/never_sweep/sweep.lua --out ${OUT}/never_sweep/out
+                WORKING_DIRECTORY ${WORKDIR} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the sweep failed:\n${out}${err}")
+endif()
+file(READ ${OUT}/never_sweep/out/results.csv csv)
+# Columns ... k, results.k, t_flag ...: run 1 recorded 0.25, run 2 nil (an empty cell).
+if(NOT csv MATCHES ",k,results.k,t_flag," OR NOT csv MATCHES "\n0001,ok,[^\n]*,1,1,0.25," OR
+   NOT csv MATCHES "\n0002,ok,[^\n]*,2,2,,")
+  message(FATAL_ERROR "'never' is not an empty cell of results.csv:\n${csv}")
+endif()
 message(STATUS "messages list names, point at lines and name only written files")
