@@ -365,6 +365,67 @@ int BenchPipeline() {
   return 0;
 }
 
+// The run's own real-time factor (summary.json's rtf) of the hand pressed into the wall, with
+// no snapshots and with event and periodic snapshots (peak force, first contact, every 0.5 s,
+// contacts and label overlays); interleaved repeats, medians. The snapshots are drawn after
+// the run, so only their capture (a frame, and the contacts once per step) is in its rtf.
+int BenchSnapshots() {
+  const fs::path tmp =
+      fs::temp_directory_path() / ("clampsim-bench-snapshots-" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  const fs::path script = tmp / "scene.lua";
+  std::ofstream(script) << R"lua(
+local snap = clampsim.param("snap", false)
+local sim = clampsim.new{ duration = 3 }
+local panda = sim:robot("robots/panda/panda.urdf")
+sim:environment("environments/wall.lua")
+sim:bodypart("m_hand", { name = "hand", pose = { xyz = { 0.534, 0, 0.60 }, rpy = { 0, math.pi / 2, 0 } } })
+local home = { 0, -math.pi / 4, 0, -3 * math.pi / 4, 0, math.pi / 2, math.pi / 4 }
+panda:set_q(home)
+local ctl = panda:controller("joint_impedance", { q_d = home })
+sim:at(0.2, function() ctl:set_target({ 0, 0.2, 0, -1.6, 0, 1.8, math.pi / 4 }, 2.0) end)
+sim:log{ "t", "q", "contact.hand.force" }
+if snap then
+  local o = { "contacts", "label" }
+  sim:snapshot{ on = "peak_force", file = "peak.png", overlays = o }
+  sim:snapshot{ on = "contact", file = "contact.png", overlays = o }
+  sim:snapshot{ every = 0.5, file = "every.png", overlays = o }
+end
+sim:run()
+)lua";
+  auto run = [&](bool snap, double* render_s) {
+    lua::ScriptOptions options;
+    options.path = script.string();
+    options.out_dir = (tmp / (snap ? "snap" : "plain")).string();
+    if (snap) options.sets = {{"snap", "true"}};
+    lua::RunScript(options);
+    std::ifstream in(fs::path(options.out_dir) / "summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    if (render_s) *render_s = summary["results"].value("render_s", 0.0);
+    return summary["rtf"].get<double>();
+  };
+  std::vector<double> plain, snap, render;
+  for (int r = 0; r < 3; ++r) {
+    plain.push_back(run(false, nullptr));
+    double render_s = 0;
+    snap.push_back(run(true, &render_s));
+    render.push_back(render_s);
+  }
+  fs::remove_all(tmp);
+  const double rtf_plain = Median(plain), rtf_snap = Median(snap);
+  std::printf("benchmark snapshots: the hand pressed into the wall (3 s), the run's own rtf\n");
+  std::printf("without snapshots and with 8 (peak force, first contact, every 0.5 s; 800x600,\n");
+  std::printf("contacts and label overlays), drawn after the run; median of 3 interleaved runs\n\n");
+  std::printf("%-40s %10s\n", "variant", "RTF");
+  std::printf("%-40s %10.2f\n", "no snapshots", rtf_plain);
+  std::printf("%-40s %10.2f\n", "8 snapshots (drawing not in the run)", rtf_snap);
+  std::printf("\nrtf_plain: %.2f\n", rtf_plain);
+  std::printf("rtf_snapshots: %.2f\n", rtf_snap);
+  std::printf("snapshot_slowdown: %.3f\n", rtf_plain / rtf_snap);
+  std::printf("render_s: %.2f\n", Median(render));
+  return 0;
+}
+
 struct Benchmark {
   const char* name;
   const char* description;
@@ -400,6 +461,10 @@ const Benchmark kBenchmarks[] = {
     {"render",
      "ms per 800x600 snapshot (OSMesa, anti-aliased, PNG) of the Panda, wall and hand",
      BenchRender},
+    {"snapshots",
+     "the run's real-time factor with 8 snapshots (drawn after the run) next to none,\n"
+     "        on the hand pressed into the wall",
+     BenchSnapshots},
 };
 
 int RunBenchmark(const std::string& name) {
