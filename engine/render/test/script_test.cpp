@@ -132,6 +132,22 @@ TEST_F(SnapshotScript, BadInputIsAClearError) {
             std::string::npos);
   EXPECT_NE(error("sim:log{ 't' } sim:run() sim:plot{ file = 'p.png', y = { 'nope' } }").find("no column 'nope'"),
             std::string::npos);
+  EXPECT_NE(error("sim:video{ file = 'v.mp4', width = 101 }").find("width and height must be even"),
+            std::string::npos);
+  EXPECT_NE(error("sim:video{ file = 'v.mp4', fps = 0 }").find("fps must lie in [1, 240]"),
+            std::string::npos);
+  EXPECT_NE(error("sim:video{ file = 'v.mp4', speed = -1 }").find("speed"), std::string::npos);
+  EXPECT_NE(error("sim:snapshot{ at = 0, part = 'wall', file = 'a.png' }").find("part needs on"),
+            std::string::npos);
+  EXPECT_NE(error("sim:log{ 't' } sim:run() sim:plot{ file = 'p.png', y = { 't' }, xrange = { 1, 0 } }")
+                .find("must have lo < hi"),
+            std::string::npos);
+  EXPECT_NE(error("sim:log{ 't' } sim:run() sim:plot{ file = 'p.png', y = { 't' }, hlines = { { 'x' } } }")
+                .find("expected {value, \"label\"}"),
+            std::string::npos);
+  EXPECT_NE(error("sim:log{ 't' } sim:run() sim:plot{ file = 'p.png', y = { 't' }, subplots = { { y = { 't' } } } }")
+                .find("with subplots, give y, y2 and hlines per panel"),
+            std::string::npos);
 }
 
 TEST_F(SnapshotScript, RenderModeRendersTheSetUpWithoutRunning) {
