@@ -84,3 +84,18 @@ add_test(NAME behaviour.hashes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/behaviour/hashes.sh ${EXE} ${TEST_OUT}/behaviour
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(behaviour.hashes PROPERTIES LABELS regression TIMEOUT 1500)
+# Goldens hold physics: wall-clock keys, failed checks and missing golden files.
+add_test(NAME cli.goldens_physics_not_clock
+         COMMAND ${CMAKE_COMMAND} -DEXE=${EXE} -DOUT=${TEST_OUT}/goldens -DWORKDIR=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/goldens.cmake)
+# Messages: valid names listed, the placing line named, only written files named, null for never.
+add_test(NAME cli.messages
+         COMMAND ${CMAKE_COMMAND} -DEXE=${EXE} -DOUT=${TEST_OUT}/messages -DWORKDIR=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/messages.cmake)
+# Videos through ffmpeg, checked with ffprobe (frames, size, duration).
+add_test(NAME cli.video
+         COMMAND ${CMAKE_COMMAND} -DEXE=${EXE} -DOUT=${TEST_OUT}/video -DWORKDIR=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/video.cmake)
+add_test(NAME cli.plot_ranges_legend_subplots
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${EXE};plot;tests/cli/plot_input.csv;--out;${TEST_OUT}/plot_subplots.png;--xrange;0,1;--subplot;y=f|hlines=50=f_max head,100=2 F_qs|yrange=0,;--subplot;y=danger.a|y2=f|weight=0.5"
+         "-DREGEX=wrote .*plot_subplots.png" -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${expect})

@@ -35,19 +35,20 @@ SignalProvider ContactSignals() {
                                                             ? std::string::npos
                                                             : second - dot - 1);
     const std::string field = second == std::string::npos ? "" : name.substr(second + 1);
-    std::string known;
+    std::string bodies, env;
     bool known_part = false;
-    for (const auto& e : sim.environment()) {
-      known_part = known_part || e.name == part;
-      known += (known.empty() ? "" : ", ") + e.name;
-    }
     for (const auto& b : sim.body_parts()) {
       known_part = known_part || b.name == part;
-      known += (known.empty() ? "" : ", ") + b.name;
+      bodies += (bodies.empty() ? "" : ", ") + b.name;
+    }
+    for (const auto& e : sim.environment()) {
+      known_part = known_part || e.name == part;
+      env += (env.empty() ? "" : ", ") + e.name;
     }
     if (!known_part)
-      throw Error("sim:log: '" + name + "': no environment or body part named '" + part +
-                  "' (known: " + (known.empty() ? "none" : known) + ")");
+      throw Error("sim:log: '" + name + "': no body part or environment part named '" + part +
+                  "' (body parts: " + (bodies.empty() ? "none" : bodies) + "; environment parts: " +
+                  (env.empty() ? "none" : env) + "; add parts before sim:log)");
     static const std::vector<std::string> fields = {"force", "normal_force", "depth",
                                                     "area",  "pressure",     "count"};
     const int f = static_cast<int>(std::find(fields.begin(), fields.end(), field) - fields.begin());

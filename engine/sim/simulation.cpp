@@ -70,6 +70,7 @@ struct Simulation::Impl {
   std::vector<std::string> warnings;
 
   double wall_time = 0;
+  double render_s = 0;
   Clock::time_point wall_start;
   Clock::time_point last_progress;
   bool progress_printed = false;
@@ -607,6 +608,12 @@ void Simulation::Finish(RunStatus status, const std::string& reason) {
 RunStatus Simulation::status() const { return impl_->status; }
 const std::string& Simulation::stop_reason() const { return impl_->stop_reason; }
 double Simulation::wall_time() const { return impl_->wall_time; }
+double Simulation::render_seconds() const { return impl_->render_s; }
+
+void Simulation::SetRenderSeconds(double s) {
+  impl_->render_s = s;
+  if (impl_->finished) WriteSummary(*this);
+}
 report::IsoReport Simulation::iso_report() const { return impl_->iso.Report(time()); }
 
 }  // namespace clampsim::sim

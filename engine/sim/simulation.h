@@ -166,7 +166,10 @@ class Simulation {
   void Finish(RunStatus status, const std::string& reason);
   RunStatus status() const;
   const std::string& stop_reason() const;
-  double wall_time() const;
+  double wall_time() const;  // s in the loop; rendering is not part of it
+  // Wall time spent drawing the run's snapshots and videos (after the run), for the summary.
+  void SetRenderSeconds(double s);
+  double render_seconds() const;
   // The ISO/TS 15066 verdict on every contact episode of a body part so far (sampled at
   // every control step; open episodes count as ongoing). Empty without body parts.
   report::IsoReport iso_report() const;

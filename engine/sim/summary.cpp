@@ -65,6 +65,7 @@ void WriteSummary(const Simulation& sim) {
   j["steps"] = sim.step_count();
   j["wall_time_s"] = sim.wall_time();
   j["rtf"] = sim.wall_time() > 0 ? sim.time() / sim.wall_time() : 0.0;
+  j["render_s"] = sim.render_seconds();
   j["integrator"] = {{"method", o.integrator},
                      {"accuracy", o.accuracy},
                      {"max_step", o.max_step > 0 ? o.max_step : o.dt},
