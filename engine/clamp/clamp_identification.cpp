@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
+#include "clamp/normal_codebook.h"
 #include "clamp/obb_distance.h"
 #include "common/error.h"
 
@@ -27,7 +29,10 @@ struct ClampIdentifier::TreeInfo {
   std::vector<int> level_offset;  // global index of each level's first node
   int num_nodes = 0;
   std::vector<Eigen::Vector3d> codes;
-  double normal_margin = 0;  // sin of the largest angle between a sample normal and its code
+  std::unique_ptr<NormalCodebook> codebook;  // the half-sphere sets of NormalTest::kThesis
+  // Sine and cosine of the largest angle between a sample normal and its code.
+  double sin_margin = 1, cos_margin = 0;
+  std::vector<double> half_diag;  // |half| of every node, by global index
   double r_max = 0;          // largest distance of a sample from the tree frame's origin
   std::vector<Obb> boxes_W;  // environment trees: every node's box in W
   Eigen::Isometry3d X_WM = Eigen::Isometry3d::Identity();
@@ -42,13 +47,16 @@ struct ClampIdentifier::Target {
   int index = -1;    // environment tree index, or link index of link_b
   std::vector<int> order_b;
   ClampLimits limits;
+  bool use_d_max = true;  // (2.80) applies (off while d_max_memory holds a flagged link)
 };
 
 struct ClampIdentifier::LinkState {
   int tree = -1;  // index into trees_, -1 without geometry
   TreeMotion motion;
   Eigen::Vector3d v_root_W = Eigen::Vector3d::Zero();  // velocity of the root box centre
+  double w_norm = 0;  // |w_WM|
   double speed_bound = 0;
+  bool flagged_last = false;  // flagged at the last evaluation (d_max_memory)
   std::vector<Obb> boxes_W;       // node boxes in W, valid where stamp == stamp_
   std::vector<std::uint32_t> stamp;
   std::vector<int> order_a;       // child queues of this link's tree
@@ -80,14 +88,6 @@ void PutFirst(std::vector<int>* queue, int element) {
   PutFirst(queue, 0, static_cast<int>(queue->size()), element);
 }
 
-Obb TransformBox(const Eigen::Isometry3d& X_WM, const Obb& box_M) {
-  Obb box_W;
-  box_W.p_WBo = X_WM * box_M.p_WBo;
-  box_W.R_WB = X_WM.linear() * box_M.R_WB;
-  box_W.half = box_M.half;
-  return box_W;
-}
-
 // Projection radius of a box on a unit direction u.
 double ProjectedRadius(const Obb& box, const Eigen::Vector3d& u) {
   return box.half.x() * std::abs(box.R_WB.col(0).dot(u)) +
@@ -96,7 +96,7 @@ double ProjectedRadius(const Obb& box, const Eigen::Vector3d& u) {
 }
 
 // True when every code of `set` lies strictly on the `sign` side of u_M by the margin:
-// sign < 0: all code . u < -margin (2.87); sign > 0: all code . u > margin (2.88).
+// sign < 0: all code . u < -margin (2.84); sign > 0: all code . u > margin (2.85).
 bool AllCodesBeyond(const CodeSet& set, const std::vector<Eigen::Vector3d>& codes,
                     const Eigen::Vector3d& u_M, double margin, int sign) {
   for (int w = 0; w < 2; ++w) {
@@ -109,16 +109,6 @@ bool AllCodesBeyond(const CodeSet& set, const std::vector<Eigen::Vector3d>& code
     }
   }
   return true;
-}
-
-ClampLimits CombineLimits(const ClampLimits& a, const ClampLimits& b) {
-  if (!(a.size_max > 0)) return b;
-  if (!(b.size_max > 0)) return a;
-  ClampLimits c;
-  c.size_min = std::min(a.size_min, b.size_min);
-  c.size_max = std::max(a.size_max, b.size_max);
-  c.f_max = std::min(a.f_max, b.f_max);
-  return c;
 }
 
 }  // namespace
@@ -135,7 +125,9 @@ ClampIdentifier::ClampIdentifier(std::vector<const ObbTree*> link_trees,
   if (link_names.size() != link_trees.size() || env_names.size() != env_trees.size() ||
       X_WE.size() != env_trees.size())
     throw Error(ctx + ": names and poses must match the trees");
-  if (!(options.min_speed >= 0)) throw Error(ctx + ": min_speed must be >= 0 m/s");
+  if (!(options.min_speed >= 0) || !std::isfinite(options.min_speed))
+    throw Error(ctx + ": min_speed must be a finite number >= 0 m/s, got " +
+                std::to_string(options.min_speed));
   auto add_tree = [&](const ObbTree* tree, const std::string& name) {
     TreeInfo info;
     info.tree = tree;
@@ -153,6 +145,7 @@ ClampIdentifier::ClampIdentifier(std::vector<const ObbTree*> link_trees,
     info.num_nodes = info.level_offset.back();
     const NormalCodebook codebook(tree->params.codebook_size);
     for (int i = 0; i < codebook.size(); ++i) info.codes.push_back(codebook.code(i));
+    info.codebook = std::make_unique<NormalCodebook>(codebook);
     double cos_min = 1;
     for (size_t s = 0; s < tree->samples.size(); ++s) {
       const int code = tree->sample_codes[s];
@@ -161,7 +154,12 @@ ClampIdentifier::ClampIdentifier(std::vector<const ObbTree*> link_trees,
       cos_min = std::min(cos_min, tree->samples[s].n_M.dot(info.codes[code]));
       info.r_max = std::max(info.r_max, tree->samples[s].p_MS.norm());
     }
-    info.normal_margin = cos_min > 0 ? std::sqrt(std::max(0.0, 1 - cos_min * cos_min)) : 1.0;
+    if (cos_min > 0) {
+      info.cos_margin = cos_min;
+      info.sin_margin = std::sqrt(std::max(0.0, 1 - cos_min * cos_min));
+    }
+    for (const auto& level : tree->levels)
+      for (const ObbTreeNode& node : level) info.half_diag.push_back(node.box.half.norm());
     trees_.push_back(std::move(info));
     return static_cast<int>(trees_.size()) - 1;
   };
@@ -181,7 +179,7 @@ ClampIdentifier::ClampIdentifier(std::vector<const ObbTree*> link_trees,
     TreeInfo& info = trees_[t];
     info.X_WM = X_WE[e];
     for (const auto& level : info.tree->levels)
-      for (const ObbTreeNode& node : level) info.boxes_W.push_back(TransformBox(X_WE[e], node.box));
+      for (const ObbTreeNode& node : level) info.boxes_W.push_back(TransformObb(X_WE[e], node.box));
     env_tree_index.push_back(t);
   }
   for (const auto& [a, b] : link_pairs_) {
@@ -229,14 +227,16 @@ void ClampIdentifier::Reset() {
     for (Target& t : link.env_targets)
       t.order_b = IdentityOrder(*trees_[t.tree_b].tree, trees_[t.tree_b].level_offset);
     link.cached_valid = false;
+    link.flagged_last = false;
   }
+  pair_flagged_last_.assign(link_pairs_.size(), false);
   for (Target& t : pair_targets_)
     t.order_b = IdentityOrder(*trees_[t.tree_b].tree, trees_[t.tree_b].level_offset);
 }
 
 bool ClampIdentifier::LinkRootBox(int link, const Eigen::Isometry3d& X_WL, Obb* box_W) const {
   if (link < 0 || link >= num_links() || links_[link].tree < 0) return false;
-  *box_W = TransformBox(X_WL, trees_[links_[link].tree].tree->levels[0][0].box);
+  *box_W = TransformObb(X_WL, trees_[links_[link].tree].tree->levels[0][0].box);
   return true;
 }
 
@@ -245,7 +245,7 @@ const Obb& ClampIdentifier::LinkBox(int link, int level, int i) {
   const TreeInfo& info = trees_[s.tree];
   const int g = info.level_offset[level] + i;
   if (s.stamp[g] != stamp_) {
-    s.boxes_W[g] = TransformBox(s.motion.X_WM, info.tree->levels[level][i].box);
+    s.boxes_W[g] = TransformObb(s.motion.X_WM, info.tree->levels[level][i].box);
     s.stamp[g] = stamp_;
   }
   return s.boxes_W[g];
@@ -265,33 +265,69 @@ int ClampIdentifier::Check(Target& target, int level, int ia, int ib, double* d_
     return outcome;
   };
   if (eo.any_velocity()) {
-    // The velocity of A relative to B: B is static, or the other link's node.
-    auto node_velocity = [&](const LinkState& l, const Obb& box) -> Eigen::Vector3d {
-      if (options_.velocity == NodeVelocity::kLink) return l.v_root_W;
-      return l.motion.v_WMo + l.motion.w_WM.cross(box.p_WBo - l.motion.X_WM.translation());
-    };
-    Eigen::Vector3d v = node_velocity(la, a);
-    if (target.link_b >= 0) v -= node_velocity(links_[target.link_b], b);
+    // The velocity of A relative to B at the node centres (B static, or the other link's
+    // node), and the radius of the ball that holds the relative velocity of every pair of
+    // their points: |w_A| r_A (+ |w_B| r_B).
+    const LinkState* lb = target.link_b >= 0 ? &links_[target.link_b] : nullptr;
+    const double hd_a = ta.half_diag[ta.level_offset[level] + ia];
+    const double hd_b = tb.half_diag[tb.level_offset[level] + ib];
+    Eigen::Vector3d v;
+    double rho = 0;
+    if (options_.velocity == NodeVelocity::kLink) {
+      v = la.v_root_W;
+      if (lb) v -= lb->v_root_W;
+    } else {
+      v = la.motion.v_WMo + la.motion.w_WM.cross(a.p_WBo - la.motion.X_WM.translation());
+      rho = la.w_norm * hd_a;
+      if (lb) {
+        v -= lb->motion.v_WMo + lb->motion.w_WM.cross(b.p_WBo - lb->motion.X_WM.translation());
+        rho += lb->w_norm * hd_b;
+      }
+    }
     const double speed = v.norm();
-    if (speed > 0) {
+    if (speed > rho) {  // the ball does not hold zero
       const Eigen::Vector3d u = v / speed;
-      // (2.82): p_AB . u = (c_B - c_A) . u + r_B(u) + r_A(u); (2.83) rules out p_AB . u < 0,
-      // B lying wholly behind A along the motion.
-      if (eo.direction &&
-          (b.p_WBo - a.p_WBo).dot(u) + ProjectedRadius(a, u) + ProjectedRadius(b, u) < 0)
-        return done(kEocDirection);
+      // The ball's directions form a cone about u of half-angle alpha.
+      const double sin_alpha = rho / speed;
+      const double cos_alpha = std::sqrt(std::max(0.0, 1 - sin_alpha * sin_alpha));
+      // (2.82): p_AB . u = (c_B - c_A) . u + r_B(u) + r_A(u), the support of B - A along u;
+      // (2.83) rules out B lying wholly behind A along the motion. Support functions are
+      // sublinear, so h(u') <= h(u) + |u' - u| max|B - A| holds for every u' of the cone
+      // (|u' - u| scaled to the ball: rho / speed).
+      if (eo.direction) {
+        const Eigen::Vector3d c_AB = b.p_WBo - a.p_WBo;
+        if (c_AB.dot(u) + ProjectedRadius(a, u) + ProjectedRadius(b, u) +
+                sin_alpha * (c_AB.norm() + hd_a + hd_b) <
+            0)
+          return done(kEocDirection);
+      }
       const ObbTreeNode& na = ta.tree->levels[level][ia];
-      if (eo.link_normals &&
-          AllCodesBeyond(na.codes, ta.codes, la.motion.X_WM.linear().transpose() * u,
-                         ta.normal_margin, -1))
-        return done(kEocLinkNormals);
       const ObbTreeNode& nb = tb.tree->levels[level][ib];
-      const Eigen::Isometry3d& X_WMb =
-          target.link_b >= 0 ? links_[target.link_b].motion.X_WM : tb.X_WM;
-      if (eo.env_normals &&
-          AllCodesBeyond(nb.codes, tb.codes, X_WMb.linear().transpose() * u, tb.normal_margin,
-                         +1))
-        return done(kEocEnvNormals);
+      const Eigen::Isometry3d& X_WMb = lb ? lb->motion.X_WM : tb.X_WM;
+      const Eigen::Vector3d u_A = la.motion.X_WM.linear().transpose() * u;
+      const Eigen::Vector3d u_B = X_WMb.linear().transpose() * u;
+      if (options_.normals == NormalTest::kThesis) {
+        // (2.86-2.88): the velocity quantized, the node's codes a subset of a half-sphere set.
+        if (eo.link_normals &&
+            na.codes.SubsetOf(ta.codebook->opposite_half(ta.codebook->Quantize(u_A))))
+          return done(kEocLinkNormals);
+        if (eo.env_normals &&
+            nb.codes.SubsetOf(tb.codebook->same_half(tb.codebook->Quantize(u_B))))
+          return done(kEocEnvNormals);
+      } else {
+        // A code rules out only if its angle to u exceeds 90 degrees plus the tree's margin
+        // angle theta plus alpha: cos < -sin(theta + alpha), possible while theta + alpha < 90.
+        auto margin = [&](const TreeInfo& t, double* m) {
+          if (t.cos_margin * cos_alpha - t.sin_margin * sin_alpha <= 0) return false;
+          *m = t.sin_margin * cos_alpha + t.cos_margin * sin_alpha;
+          return true;
+        };
+        double m = 0;
+        if (eo.link_normals && margin(ta, &m) && AllCodesBeyond(na.codes, ta.codes, u_A, m, -1))
+          return done(kEocLinkNormals);
+        if (eo.env_normals && margin(tb, &m) && AllCodesBeyond(nb.codes, tb.codes, u_B, m, +1))
+          return done(kEocEnvNormals);
+      }
     }
   }
   if (eo.distance) {
@@ -301,7 +337,8 @@ int ClampIdentifier::Check(Target& target, int level, int ia, int ib, double* d_
     *d_min = d.d_min;
     *d_max = d.d_max;
     if (d.d_min > target.limits.size_max) return done(kEocDistanceMin);   // (2.79)
-    if (d.d_max < target.limits.size_min) return done(kEocDistanceMax);   // (2.80)
+    if (target.use_d_max && d.d_max < target.limits.size_min)
+      return done(kEocDistanceMax);  // (2.80)
   } else {
     *d_min = *d_max = std::nan("");
   }
@@ -369,12 +406,15 @@ void ClampIdentifier::Evaluate(const std::vector<TreeMotion>& motions,
     const Obb& root = LinkBox(static_cast<int>(l), 0, 0);
     link.v_root_W = link.motion.v_WMo +
                     link.motion.w_WM.cross(root.p_WBo - link.motion.X_WM.translation());
-    link.speed_bound = link.motion.v_WMo.norm() + link.motion.w_WM.norm() * trees_[link.tree].r_max;
+    link.w_norm = link.motion.w_WM.norm();
+    link.speed_bound = link.motion.v_WMo.norm() + link.w_norm * trees_[link.tree].r_max;
   }
   for (size_t l = 0; l < links_.size(); ++l) {
     LinkState& link = links_[l];
     LinkClampResult& res = results_[l];
-    if (link.tree < 0 || !(res.limits.size_max > 0)) {
+    const bool hold = options_.d_max_memory && link.flagged_last;
+    link.flagged_last = false;
+    if (link.tree < 0 || res.limits.empty()) {
       link.cached_valid = false;
       continue;
     }
@@ -383,7 +423,11 @@ void ClampIdentifier::Evaluate(const std::vector<TreeMotion>& motions,
       link.cached_valid = false;
       continue;
     }
-    for (Target& t : link.env_targets) t.limits = res.limits;
+    res.held = hold;
+    for (Target& t : link.env_targets) {
+      t.limits = res.limits;
+      t.use_d_max = !hold;
+    }
     // Algorithm 2, line 8: the cached dangerous leaf pair first.
     if (options_.sort && link.cached_valid) {
       Target& t = link.env_targets[link.cached.other];
@@ -417,16 +461,20 @@ void ClampIdentifier::Evaluate(const std::vector<TreeMotion>& motions,
   pair_danger_.assign(link_pairs_.size(), -1);
   for (size_t p = 0; p < link_pairs_.size(); ++p) {
     const auto [a, b] = link_pairs_[p];
+    const bool hold = options_.d_max_memory && pair_flagged_last_[p];
+    pair_flagged_last_[p] = false;
     if (results_[a].danger && results_[b].danger) continue;
     Target& t = pair_targets_[p];
-    t.limits = CombineLimits(results_[a].limits, results_[b].limits);
+    t.limits = CombineZoneLimits(results_[a].limits, results_[b].limits);
+    t.use_d_max = !hold;
     pair_danger_[p] = 0;
-    if (!(t.limits.size_max > 0)) continue;
+    if (t.limits.empty()) continue;
     if (velocity_eocs && links_[a].speed_bound + links_[b].speed_bound < options_.min_speed)
       continue;
     LeafPair pair;
     if (!TraverseTarget(t, &pair)) continue;
     pair_danger_[p] = 1;
+    pair_flagged_last_[p] = true;
     for (const int l : {a, b}) {
       LinkClampResult& res = results_[l];
       if (res.danger) continue;
@@ -438,6 +486,8 @@ void ClampIdentifier::Evaluate(const std::vector<TreeMotion>& motions,
       }
     }
   }
+  for (size_t l = 0; l < links_.size(); ++l)
+    links_[l].flagged_last = results_[l].danger && !results_[l].by_link;
 }
 
 }  // namespace clampsim::clamp

@@ -14,13 +14,25 @@
 // danger.
 //
 // EOCs, in the thesis' order: colliding direction (2.81-2.83), link normals (2.84, 2.87),
-// environment normals (2.85, 2.88), distance (2.79, 2.80). The normal EOCs work on the nodes'
-// code sets, with a margin: a code counts as opposed to the velocity only if every normal that
-// quantizes to it is (its dot product with the velocity direction is below -sin(theta), theta
-// the tree's largest angle between a sample normal and its code), so the quantization never
-// dismisses a surface whose true normals face the motion. The velocity EOCs are heuristics of
-// the motion (the thesis' assumption that clamping starts with the robot moving towards the
-// body part); the distance EOC is conservative: d~min <= d_min and d~max >= d_max.
+// environment normals (2.85, 2.88), distance (2.79, 2.80). The distance EOC is conservative
+// (d~min <= d_min and d~max >= d_max, every box holds its descendants' samples). The velocity
+// EOCs are made conservative too (the default): a node with centre c and half-diagonal r on a
+// link with angular velocity w has all its points' velocities within |w| r of the centre's
+// velocity, so a test rules a node pair out only if it holds for every velocity in that ball
+// (for a link-link pair, the ball of relative velocities, radii added), and none is applied
+// where the ball holds zero. The normal EOCs by default test each code with a margin: a code
+// counts as opposed to the velocity only if every normal that quantizes to it is, for every
+// velocity direction of the ball (its angle to the centre velocity is over 90 degrees plus the
+// tree's largest angle between a sample normal and its code plus the ball's half-angle). The
+// thesis' own forms stay as options: one velocity per link (`NodeVelocity::kLink`, the velocity
+// of the link tree's root-box centre, with the thesis' assumption that it stands for every
+// point) and the subset tests of the half-sphere sets (2.86-2.88) against the quantized velocity
+// (`NormalTest::kThesis`). Neither is conservative.
+//
+// The d~max EOC (2.80) rules out pairs too close to hold a body part; the thesis applies it
+// only while no clamp has happened yet. With `d_max_memory`, a link flagged at the last step is
+// checked without (2.80) for as long as it stays flagged, so a body part squeezed below
+// size_min during a clamp that began flagged keeps the link flagged.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -30,6 +42,7 @@
 #include <Eigen/Geometry>
 
 #include "clamp/obb_tree.h"
+#include "common/zone_limits.h"
 
 namespace clampsim::clamp {
 
@@ -39,8 +52,16 @@ enum class PairDistance {
 };
 
 enum class NodeVelocity {
-  kNode,  // each node's own velocity from the link twist, v_WN = v_WLo + w_WL x p_LoN
-  kLink,  // the thesis: the velocity of the link tree's root-box centre for every node
+  kNode,  // each node's ball of point velocities: v_WLo + w_WL x (c - o), radius |w_WL| r
+  kLink,  // the thesis: the velocity of the link tree's root-box centre for every node (not
+          // conservative: a rotating link's points do not share it)
+};
+
+enum class NormalTest {
+  kMargin,  // each code against the velocity ball with the quantization margin (conservative)
+  kThesis,  // (2.86-2.88): the node's code set a subset of the half-sphere set of the code the
+            // velocity quantizes to (not conservative: both quantizations may dismiss a facing
+            // surface)
 };
 
 struct EarlyOutSwitches {
@@ -56,19 +77,18 @@ struct ClampIdentificationOptions {
   bool sort = true;  // Algorithm 2 instead of Algorithm 1
   EarlyOutSwitches early_outs;
   NodeVelocity velocity = NodeVelocity::kNode;
+  NormalTest normals = NormalTest::kMargin;
   // With a velocity EOC on, a link whose fastest point moves slower than this (m/s, bounded by
-  // |v_WLo| + |w_WL| r, r the largest sample distance from the link origin) is not flagged:
-  // the thesis' velocity EOCs chatter on a resting arm's noisy velocity. Ignored without
-  // velocity EOCs.
-  double min_speed = 5e-3;
+  // |v_WLo| + |w_WL| r, r the largest sample distance from the link origin) is not flagged.
+  // 0 (the thesis): every link is checked; a positive value misses slow approaches.
+  double min_speed = 0;
+  bool d_max_memory = true;  // (2.80) off for a link while it stays flagged
 };
 
 // What a zone lets the identification assume for one link (thesis 2.1.1, Table 3.3). A link in
-// no zone has size_max = 0: no body part can be there, it is never flagged.
-struct ClampLimits {
-  double size_min = 0, size_max = 0;  // m
-  double f_max = 0;                   // N, reported, not used by the geometry
-};
+// no zone has size_max = 0: no body part can be there, it is never flagged. f_max is reported,
+// not used by the geometry.
+using ClampLimits = ZoneLimits;
 
 // Outcomes of one EOC check (one node pair), thesis Fig. 3.7b.
 enum EocOutcome : int {
@@ -108,6 +128,7 @@ struct LinkClampResult {
   bool cached = false;     // the cached leaf pair decided it (Algorithm 2, line 8)
   bool slow = false;       // below min_speed: not checked
   bool by_link = false;    // the dangerous pair is with another link (second clamping case)
+  bool held = false;       // flagged with (2.80) off, by d_max_memory
   LeafPair pair;           // valid when danger
   ClampLimits limits;      // what the link's zones let the check assume
 };
@@ -162,6 +183,7 @@ class ClampIdentifier {
   int num_env_ = 0;
   std::vector<LinkClampResult> results_;
   std::vector<int> pair_danger_;
+  std::vector<bool> pair_flagged_last_;  // d_max_memory of the link pairs
   EocCounts counts_;
   std::uint32_t stamp_ = 0;
 };

@@ -58,4 +58,12 @@ void CalcObbCorners(const Obb& box, Eigen::Vector3d corners_W[8]) {
   }
 }
 
+Obb TransformObb(const Eigen::Isometry3d& X_WM, const Obb& box_M) {
+  Obb box_W;
+  box_W.p_WBo = X_WM * box_M.p_WBo;
+  box_W.R_WB = X_WM.linear() * box_M.R_WB;
+  box_W.half = box_M.half;
+  return box_W;
+}
+
 }  // namespace clampsim::clamp

@@ -2,7 +2,7 @@
 // Oriented bounding boxes (thesis Sec. 2.1.3): a centre, an orientation and half extents.
 #include <string>
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace clampsim::clamp {
 
@@ -21,6 +21,9 @@ void CheckObb(const Obb& box, const std::string& context, double tolerance = 1e-
 // The nearest exactly orthonormal rotation to an (almost) orthonormal R, so that the identities
 // the distance formulas rely on (2.90-2.107) hold to round-off.
 Eigen::Matrix3d Orthonormalized(const Eigen::Matrix3d& R);
+
+// A box given in a frame M placed in W by X_WM (a tree node's box at its link's pose).
+Obb TransformObb(const Eigen::Isometry3d& X_WM, const Obb& box_M);
 
 // The eight corners in W, corner k = centre + sum_i (bit i of k ? +1 : -1) half_i axis_i.
 void CalcObbCorners(const Obb& box, Eigen::Vector3d corners_W[8]);

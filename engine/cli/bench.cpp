@@ -299,25 +299,28 @@ int BenchClamp() {
   lua::ScriptOptions options;
   options.path = DataPath("scripts/thesis/clamp_identification.lua");
   options.out_dir = out.string();
-  options.sets = {{"sets", "bench"}};
+  constexpr int kOracleConfigurations = 100000;
+  options.sets = {{"sets", "bench"}, {"oracle", std::to_string(kOracleConfigurations)}};
   lua::RunScript(options);
   std::ifstream in(out / "summary.json");
   const nlohmann::json results = nlohmann::json::parse(in)["results"];
   fs::remove_all(out);
   auto get = [&](const std::string& key) { return results.at(key).get<double>(); };
-  const std::string ours = "9_sort_sat_vel", fcl = "fcl_mesh";
+  const std::string ours = "9_sort_sat_vel_node", thesis = "9_sort_sat_vel", fcl = "fcl_mesh";
   std::printf("\nbenchmark clamp: %.0f configurations, 7 links, environments/thesis_shapes.lua\n"
               "(wall time per configuration; cpu: the thread's CPU time, without preemption)\n",
               get("clamp_identification.configurations"));
-  std::printf("ours: depth 9, sort and cache, SAT, all early-outs; baseline: FCL mesh distance,"
-              " <= 1000 faces\n\n");
-  std::printf("%-20s %-10s %10s %10s %10s %12s %10s\n", "zone", "method", "mean us", "p99 us",
+  std::printf("ours: depth 9, sort and cache, SAT, all early-outs with per-node velocity balls;\n"
+              "link velocity: the same with the thesis' one velocity per link (not conservative);\n"
+              "baseline: FCL mesh distance, <= 1000 faces\n\n");
+  std::printf("%-20s %-14s %10s %10s %10s %12s %10s\n", "zone", "method", "mean us", "p99 us",
               "max us", "cpu max us", "checks");
   for (const char* zone : {"m_head", "m_abdominal_region"}) {
-    for (const std::string& set : {ours, fcl}) {
+    for (const std::string& set : {ours, thesis, fcl}) {
       const std::string k = std::string("clamp_identification.") + zone + "." + set;
-      std::printf("%-20s %-10s %10.2f %10.2f %10.2f %12.2f %10.1f\n", zone,
-                  set == fcl ? "fcl_mesh" : "ours", get(k + ".mean_us"), get(k + ".p99_us"),
+      std::printf("%-20s %-14s %10.2f %10.2f %10.2f %12.2f %10.1f\n", zone,
+                  set == fcl ? "fcl_mesh" : set == ours ? "ours" : "link velocity",
+                  get(k + ".mean_us"), get(k + ".p99_us"),
                   get(k + ".max_us"), get(k + ".cpu_max_us"), get(k + ".checks_mean"));
     }
   }
@@ -331,6 +334,14 @@ int BenchClamp() {
   std::printf("fcl_mesh_mean_us: %.2f\n", get(pf + ".mean_us"));
   std::printf("fcl_mesh_p99_us: %.2f\n", get(pf + ".p99_us"));
   std::printf("speedup_vs_fcl_mesh: %.1f\n", get(pf + ".mean_us") / get(po + ".mean_us"));
+  const std::string pt = "clamp_identification.pooled." + thesis;
+  std::printf("link_velocity_mean_us: %.2f\n", get(pt + ".mean_us"));
+  std::printf("velocity_balls_cost_ratio: %.2f\n", get(po + ".mean_us") / get(pt + ".mean_us"));
+  // The brute-force oracle (sim/clamp_oracle.h) at the default early-outs, m_hand zone, trees
+  // of 1 cm / 1.5 cm samples.
+  std::printf("velocity_eoc_samples: %.0f\n", get("clamp_identification.oracle.configurations"));
+  std::printf("velocity_eoc_near_safe: %.0f\n", get("clamp_identification.oracle.near_safe"));
+  std::printf("velocity_eoc_misses: %.0f\n", get("clamp_identification.oracle.misses"));
   return 0;
 }
 

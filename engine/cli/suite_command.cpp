@@ -281,6 +281,10 @@ void WriteReport(const SuiteOptions& options, const Json& spec, const std::vecto
       }
     }
   }
+  if (spec.contains("ours")) {
+    md << "\n## Values that are ours, not the thesis'\n\n";
+    for (const Json& item : spec["ours"]) md << "- " << item.get<std::string>() << "\n";
+  }
   if (spec.contains("not_covered")) {
     md << "\n## Not covered\n\n";
     for (const Json& item : spec["not_covered"]) md << "- " << item.get<std::string>() << "\n";

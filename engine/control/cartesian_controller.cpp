@@ -76,6 +76,47 @@ void ValidateCartesian(const CartesianParams& p, const std::string& context) {
   if (!(p.dt > 0)) throw Error(context + ": dt must be > 0 s");
 }
 
+bool CartesianOption::UsedBy(CartesianLaw law) const {
+  switch (law) {
+    case CartesianLaw::kImpedance: return impedance;
+    case CartesianLaw::kCcic: return ccic;
+    case CartesianLaw::kComparative: return comparative;
+  }
+  return false;
+}
+
+const std::vector<CartesianOption>& CartesianOptions() {
+  // name, cartesian_impedance, ccic, comparative
+  static const std::vector<CartesianOption> options = {
+      {"link", true, true, true},           {"point", true, true, true},
+      {"K", true, true, true},              {"D", true, true, true},
+      {"lambda_d", false, true, false},     {"K_rot", true, true, true},
+      {"D_rot", true, true, true},          {"lambda_d_rot", false, true, false},
+      {"nullspace", true, true, true},      {"K_null", true, true, true},
+      {"rest", true, true, true},
+      {"D_null", true, true, true},         {"ideal", false, true, false},
+      {"f_max_clamp", false, true, true},   {"zone_f_max", false, true, true},
+      {"f_max_free", false, true, true},    {"v_max", true, true, false},
+      {"contact_threshold", true, true, true}, {"contact_release", true, true, true},
+      {"g_u", false, true, false},          {"filter_tau", false, true, false},
+      {"stability", false, true, false},    {"v_max_dynamic", false, false, true},
+      {"v_quasi_static", false, true, true}, {"split_free", false, false, true},
+      {"stiff_free", false, true, true},    {"observer_gain", true, true, true},
+      {"lambda_damping", true, true, true}, {"jc_damping", true, true, true},
+      {"contact_point", true, true, true},  {"model", true, true, true},
+      {"sensor_delay", true, true, true},
+  };
+  return options;
+}
+
+std::string CartesianOptionLaws(const CartesianOption& o) {
+  std::string laws;
+  for (const auto& [used, name] : {std::pair{o.impedance, "cartesian_impedance"},
+                                   std::pair{o.ccic, "ccic"}, std::pair{o.comparative, "comparative"}})
+    if (used) laws += (laws.empty() ? "" : ", ") + std::string(name);
+  return laws;
+}
+
 Eigen::Vector3d OrientationError(const Eigen::Matrix3d& R_WA, const Eigen::Matrix3d& R_WB) {
   const Eigen::AngleAxisd aa(R_WA * R_WB.transpose());
   return aa.angle() * aa.axis();
@@ -197,9 +238,41 @@ void CartesianController::SetSensorDelay(int steps) {
   delay_line_.clear();
 }
 
-void CartesianController::StartTarget(int index, double t, const Eigen::Vector3d& p_WE) {
+Eigen::VectorXd SolveIk(const robot::RigidModel& model, int link, const Eigen::Vector3d& p_LE,
+                        const Eigen::Isometry3d& X_WE, const Eigen::VectorXd& q_start,
+                        double* residual) {
+  constexpr double kDamping = 0.05;  // of J J^T, m and rad: keeps steps finite near singularities
+  const robot::RobotDescription& d = model.description();
+  Eigen::VectorXd q = q_start, best = q_start;
+  double best_error = std::numeric_limits<double>::infinity();
+  for (int step = 0; step < 200; ++step) {
+    const Eigen::Isometry3d X_WL = model.CalcLinkPose(link, q);
+    Eigen::Matrix<double, 6, 1> error;
+    error.head<3>() = X_WE.translation() - X_WL * p_LE;
+    error.tail<3>() = OrientationError(X_WE.linear(), X_WL.linear());
+    if (error.norm() < best_error) {
+      best_error = error.norm();
+      best = q;
+    }
+    if (best_error < 1e-9) break;
+    const Eigen::MatrixXd J = model.CalcJacobian(link, p_LE, q);
+    const Eigen::MatrixXd JJt = J * J.transpose() + kDamping * kDamping * Eigen::MatrixXd::Identity(6, 6);
+    q += J.transpose() * JJt.ldlt().solve(error);
+    for (int i = 0; i < q.size(); ++i) {
+      const robot::JointDescription& j = d.movable_joint(i);
+      if (j.q_max > j.q_min) q(i) = std::clamp(q(i), j.q_min, j.q_max);
+    }
+  }
+  if (residual) *residual = best_error;
+  return best;
+}
+
+void CartesianController::StartTarget(int index, double t, const Eigen::Vector3d& p_WE,
+                                      const robot::RigidModel& model, const Eigen::VectorXd& q) {
   target_index_ = index;
   t_target_ = t;
+  // (2.76): a rest configuration that reaches the target, once per target.
+  if (params_.rest_ik) q_null_ = SolveIk(model, params_.link, params_.p_LE, targets_[index].X_WE, q);
   const Eigen::Vector3d e0 = p_WE - targets_[index].X_WE.translation();
   if (e0.norm() > 1e-9) {
     e0_W_ = e0;
@@ -239,7 +312,7 @@ Eigen::VectorXd CartesianController::CalcTorque(const JointSensors& sensors_now,
   const Eigen::Matrix3d R_WE = X_WL.linear();
   if (!targets_started_) {
     targets_started_ = true;
-    StartTarget(0, t_target_, p_WE);
+    StartTarget(0, t_target_, p_WE, model, q);
   }
   constexpr double kEps = 1e-9;
   while (std::isfinite(targets_[target_index_].duration) &&
@@ -249,7 +322,7 @@ Eigen::VectorXd CartesianController::CalcTorque(const JointSensors& sensors_now,
       if (!loop_) break;
       next = 0;
     }
-    StartTarget(next, t_target_ + targets_[target_index_].duration, p_WE);
+    StartTarget(next, t_target_ + targets_[target_index_].duration, p_WE, model, q);
   }
   const CartesianTarget& target = targets_[target_index_];
 
@@ -269,7 +342,14 @@ Eigen::VectorXd CartesianController::CalcTorque(const JointSensors& sensors_now,
   //    contact until it is released (Sec. 2.2.7).
   if (contact_ && !was_contact) clamping_contact_ = clamping_possible_;
   if (!contact_) clamping_contact_ = false;
-  f_max_ = (clamping_possible_ || clamping_contact_) ? f_max_source_ : params_.f_max_free;
+  const bool clamping = clamping_possible_ || clamping_contact_;
+  f_max_ = clamping ? f_max_source_ : params_.f_max_free;
+  // Footnote 11: in non-clamping cases the principal axis as stiff as the others.
+  Eigen::Vector3d K = params_.K, D = params_.D;
+  if (params_.stiff_free && !clamping) {
+    K(0) = K(1);
+    D(0) = D(1);
+  }
 
   // 4. The controlled point: the contact point while in contact, else the end-effector; the
   //    orientation is always the end-effector's. Its target is where that point would be with
@@ -318,11 +398,12 @@ Eigen::VectorXd CartesianController::CalcTorque(const JointSensors& sensors_now,
       unstable_ = direction_->unstable();
       g_u_now_ = direction_->g_u();
       f_filtered_W_ = direction_->f_filtered_W();
-      const ImpedanceParams impedance{params_.K, params_.D, params_.Lambda_d, f_max_};
+      ImpedanceParams impedance{K, D, params_.Lambda_d, f_max_};
+      // The approach-speed cap on v_max (2.73), lifted in quasi-steady state.
+      if (v_W.norm() >= params_.v_quasi_static) impedance.v_max_cap = params_.v_max_free;
       e_P_ = R * e_W;
-      const Eigen::VectorXd f_s_P = CalcSaturatedSpringDamper(impedance, e_P_, R * v_W, &nu_);  // (2.72-2.73)
       Eigen::VectorXd a(6);
-      a.head(3) = R.transpose() * ((-f_s_P + R * f_c_W_).cwiseQuotient(params_.Lambda_d));  // (2.71)
+      a.head(3) = CalcCcicAcceleration(impedance, R, e_W, v_W, f_c_W_, &nu_);  // (2.71-2.73)
       a.tail(3) = (-params_.K_rot.cwiseProduct(e_rot_W) - params_.D_rot.cwiseProduct(w_W))
                       .cwiseQuotient(params_.Lambda_d_rot);
       if (params_.ideal) {
@@ -339,13 +420,14 @@ Eigen::VectorXd CartesianController::CalcTorque(const JointSensors& sensors_now,
     }
     case CartesianLaw::kComparative: {
       ComparativeParams comparative;
-      comparative.K = params_.K;
-      comparative.D = params_.D;
+      comparative.K = K;
+      comparative.D = D;
       comparative.f_max = f_max_;
       comparative.v_max_dynamic = params_.v_max_dynamic;
       comparative.v_quasi_static = params_.v_quasi_static;
-      // The law's contact phase is the controller's contact flag.
-      comparative.contact_force = contact_ ? 0 : std::numeric_limits<double>::infinity();
+      // f_lim split by f_c in a clamping contact (and with split_free in any contact); else
+      // f_max / sqrt(3) per axis (Sec. 3.2.3).
+      comparative.split_by_contact = contact_ && (clamping_contact_ || params_.split_free);
       ComparativeTerms terms;
       f_tau.head(3) = CalcComparativeForce(comparative, R_PW_, state, x_d_W_, &terms);  // (3.17)
       nu_ = terms.nu.minCoeff();

@@ -46,6 +46,10 @@ struct CartesianParams {
   Eigen::Vector3d K_rot = {2000, 2000, 2000}, D_rot = {198, 198, 198},
                   Lambda_d_rot = {10, 10, 10};
   bool nullspace = true;       // (2.76) term
+  // (2.76)'s rest configuration q_0: true, a configuration reaching the target pose, by damped
+  // least-squares IK from the measured q once per target (the thesis' "taught configuration
+  // resulting in x_d"); false, the configuration at creation for every target.
+  bool rest_ik = true;
   double K_null = 5;           // N m / rad
   double D_null = 4.47;        // N m s / rad
   bool ideal = false;          // CCIC: the ideal law (2.69) with the Jdot qdot term, no null space
@@ -55,14 +59,23 @@ struct CartesianParams {
   // when clamping is possible.
   bool zone_f_max = true;
   double f_max_free = 100;     // N, otherwise
-  double v_max_free = std::numeric_limits<double>::infinity();  // m/s, impedance speed limit
+  // m/s: the impedance's speed limit; the CCIC's approach-speed cap on v_max (2.73) while
+  // |xdot| >= v_quasi_static.
+  double v_max_free = std::numeric_limits<double>::infinity();
   double contact_threshold = 6;   // N on |f_c| (thesis Fig. 3.30)
   double contact_release = 3;     // N: contact ends below this (hysteresis against chatter)
   double g_u = 0.001;             // (3.6) gain per step in contact
   double filter_tau = 0.01;       // s, low-pass filter of f_c for the principal direction
   bool stability = false;         // stability observer and controller (2.36)
   double v_max_dynamic = std::numeric_limits<double>::infinity();  // comparative (3.17)
-  double v_quasi_static = 0.01;   // m/s
+  double v_quasi_static = 0.01;   // m/s (comparative, CCIC)
+  // Comparative law, f_lim of (3.17) in a non-clamping contact: false gives f_max / sqrt(3) per
+  // axis, as without contact (the thesis, Sec. 3.2.3); true splits f_max by f_c as in a
+  // clamping contact.
+  bool split_free = false;
+  // Thesis footnote 11 (CCIC, comparative): while clamping is not possible and no clamping
+  // contact lasts, K_1 = K_2 and D_1 = D_2 ("harder to push back").
+  bool stiff_free = false;
   Eigen::VectorXd observer_gain;  // 1/s per joint (empty: 100 for all)
   double lambda_damping = 1e-3;   // damping of the inverse of Lambda^-1 (its units)
   double jc_damping = 1e-3;       // m, damped pseudo-inverse in (2.78)
@@ -73,6 +86,17 @@ struct CartesianParams {
 // inertia are beyond what a 1 kHz loop through the flexible joints holds.
 CartesianParams ComparativeDefaults();
 void ValidateCartesian(const CartesianParams& params, const std::string& context);
+
+// The options of robot:controller(law, {...}) and the laws that read each (README's table of
+// the Cartesian controllers' options lists the same).
+struct CartesianOption {
+  const char* name;
+  bool impedance, ccic, comparative;
+  bool UsedBy(CartesianLaw law) const;
+};
+const std::vector<CartesianOption>& CartesianOptions();
+// "ccic, comparative": the laws that read an option.
+std::string CartesianOptionLaws(const CartesianOption& option);
 
 struct CartesianTarget {
   Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();  // end-effector pose
@@ -135,7 +159,8 @@ class CartesianController final : public JointController {
   const Eigen::VectorXd& tau_ext() const { return observer_.tau_ext(); }
 
  private:
-  void StartTarget(int index, double t, const Eigen::Vector3d& p_WE);
+  void StartTarget(int index, double t, const Eigen::Vector3d& p_WE,
+                   const robot::RigidModel& model, const Eigen::VectorXd& q);
 
   CartesianParams params_;
   MomentumObserver observer_;
@@ -167,6 +192,13 @@ class CartesianController final : public JointController {
   double nu_ = 1, g_u_now_ = 0, lambda_min_eig_ = 0;
   bool unstable_ = false;
 };
+
+// Damped least-squares IK: from q_start, a configuration within the joint limits that puts the
+// point p_LE of `link` and the link's orientation at X_WE (rotation vector and position error
+// below 1e-9, or the best after 200 steps). `residual` (may be null) gets |pose error|.
+Eigen::VectorXd SolveIk(const robot::RigidModel& model, int link, const Eigen::Vector3d& p_LE,
+                        const Eigen::Isometry3d& X_WE, const Eigen::VectorXd& q_start,
+                        double* residual = nullptr);
 
 // The rotation vector (axis times angle, in W) of R_WA R_WB^T: how far frame A is turned from B.
 Eigen::Vector3d OrientationError(const Eigen::Matrix3d& R_WA, const Eigen::Matrix3d& R_WB);

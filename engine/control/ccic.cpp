@@ -1,5 +1,6 @@
 #include "control/ccic.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -37,6 +38,7 @@ void ValidateImpedance(const ImpedanceParams& p, const std::string& context) {
   if (!(p.f_max > 0) || !std::isfinite(p.f_max)) {
     throw Error(context + ": f_max must be > 0 N, got " + Str(p.f_max));
   }
+  if (!(p.v_max_cap > 0)) throw Error(context + ": v_max must be > 0 m/s, got " + Str(p.v_max_cap));
 }
 
 double SaturationFactor(double v_d, double v_max) {
@@ -48,21 +50,24 @@ Eigen::VectorXd CalcSaturatedSpringDamper(const ImpedanceParams& p, const Eigen:
                                           const Eigen::VectorXd& v_P, double* nu) {
   Eigen::VectorXd f_s_P = p.K.cwiseProduct(e_P) + p.D.cwiseProduct(v_P);
   const double v_d = -p.K(0) / p.D(0) * e_P(0);
-  const double v_max = p.f_max / p.D(0);
+  const double v_max = std::min(p.f_max / p.D(0), p.v_max_cap);
   const double factor = SaturationFactor(v_d, v_max);
   f_s_P(0) = p.D(0) * (v_P(0) - factor * v_d);
   if (nu) *nu = factor;
   return f_s_P;
 }
 
+Eigen::VectorXd CalcCcicAcceleration(const ImpedanceParams& p, const Eigen::MatrixXd& R_PW,
+                                     const Eigen::VectorXd& e_W, const Eigen::VectorXd& v_W,
+                                     const Eigen::VectorXd& f_ext_W, double* nu) {
+  const Eigen::VectorXd f_s_P = CalcSaturatedSpringDamper(p, R_PW * e_W, R_PW * v_W, nu);
+  return R_PW.transpose() * (-f_s_P + R_PW * f_ext_W).cwiseQuotient(p.Lambda_d);  // (2.71)
+}
+
 Eigen::VectorXd CalcCcicForce(const ImpedanceParams& p, const Eigen::MatrixXd& R_PW,
                               const CartesianState& s, const Eigen::VectorXd& x_d_W, double* nu) {
-  const Eigen::VectorXd e_P = R_PW * (s.p_W - x_d_W);
-  const Eigen::VectorXd v_P = R_PW * s.v_W;
-  const Eigen::VectorXd f_s_P = CalcSaturatedSpringDamper(p, e_P, v_P, nu);
-  const Eigen::VectorXd a_P = (-f_s_P + R_PW * s.f_ext_W).cwiseQuotient(p.Lambda_d);
-  const Eigen::VectorXd f_tau_W = s.Lambda * (R_PW.transpose() * a_P);
-  return f_tau_W - s.f_ext_W;
+  const Eigen::VectorXd a_W = CalcCcicAcceleration(p, R_PW, s.p_W - x_d_W, s.v_W, s.f_ext_W, nu);
+  return s.Lambda * a_W - s.f_ext_W;
 }
 
 }  // namespace clampsim::control

@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include <Eigen/Cholesky>
-
 #include "common/error.h"
 #include "control/ccic.h"
 
@@ -18,31 +16,30 @@ void ValidateComparative(const ComparativeParams& p, const std::string& context)
   ValidateImpedance(as_impedance, context);
   if (!(p.v_max_dynamic > 0)) throw Error(context + ": v_max_dynamic must be > 0 m/s");
   if (!(p.v_quasi_static >= 0)) throw Error(context + ": v_quasi_static must be >= 0 m/s");
-  if (!(p.contact_force >= 0)) throw Error(context + ": contact_force must be >= 0 N");
 }
 
 Eigen::VectorXd CalcComparativeForce(const ComparativeParams& p, const Eigen::MatrixXd& R_PW,
                                      const CartesianState& s, const Eigen::VectorXd& x_d_W,
                                      ComparativeTerms* terms) {
   const long n = s.p_W.size();
-  const Eigen::MatrixXd K_R = R_PW.transpose() * p.K.asDiagonal() * R_PW;  // (3.13)
-  const Eigen::MatrixXd D_R = R_PW.transpose() * p.D.asDiagonal() * R_PW;
-  const Eigen::VectorXd e_W = s.p_W - x_d_W;
-  const Eigen::VectorXd v_d = D_R.llt().solve(-(K_R * e_W));  // (3.17)
+  const Eigen::VectorXd e_R = R_PW * (s.p_W - x_d_W);
+  const Eigen::VectorXd v_R = R_PW * s.v_W;
+  const Eigen::VectorXd v_d = -p.K.cwiseQuotient(p.D).cwiseProduct(e_R);  // (3.17)
   const double f_c = s.f_ext_W.norm();
   const Eigen::VectorXd f_lim =
-      f_c > p.contact_force ? Eigen::VectorXd(p.f_max / f_c * s.f_ext_W.cwiseAbs())
-                            : Eigen::VectorXd::Constant(n, p.f_max / std::sqrt(double(n)));
-  Eigen::VectorXd v_max = f_lim.cwiseQuotient(D_R.diagonal());
+      p.split_by_contact && f_c > 0
+          ? Eigen::VectorXd(p.f_max / f_c * (R_PW * s.f_ext_W).cwiseAbs())
+          : Eigen::VectorXd::Constant(n, p.f_max / std::sqrt(double(n)));
+  Eigen::VectorXd v_max = f_lim.cwiseQuotient(p.D);
   if (s.v_W.norm() >= p.v_quasi_static) v_max = v_max.cwiseMin(p.v_max_dynamic);
   const double speed_d = v_d.norm();
-  Eigen::VectorXd nu(n), f(n);
+  Eigen::VectorXd nu(n), f_R(n);
   for (long i = 0; i < n; ++i) {
     nu(i) = speed_d > v_max(i) ? v_max(i) / speed_d : 1.0;
-    f(i) = D_R(i, i) * (s.v_W(i) - nu(i) * v_d(i));
+    f_R(i) = p.D(i) * (v_R(i) - nu(i) * v_d(i));
   }
   if (terms) *terms = {f_lim, v_max, nu};
-  return -f;
+  return -(R_PW.transpose() * f_R);
 }
 
 }  // namespace clampsim::control

@@ -202,6 +202,9 @@ void ValidatePointMass2d(const PointMass2dParams& p, const std::string& context)
   CheckPositive(p.mass(0), "mass[1]", context);
   CheckPositive(p.mass(1), "mass[2]", context);
   ValidateImpedance(p.impedance, context);
+  if (!(p.v_max_dynamic > 0)) throw Error(context + ": v_max_dynamic must be > 0 m/s");
+  if (!(p.v_quasi_static >= 0) || !std::isfinite(p.v_quasi_static))
+    throw Error(context + ": v_quasi_static must be a finite number >= 0 m/s");
   if (p.force_tracking) {
     if (p.law != Law::kCcic) throw Error(context + ": force tracking needs the CCIC law");
     ValidateForceTracking(*p.force_tracking, context);
@@ -255,7 +258,6 @@ PointMass2dResult SimulatePointMass2d(const PointMass2dParams& p, const Directio
   comparative.f_max = p.impedance.f_max;
   comparative.v_max_dynamic = p.v_max_dynamic;
   comparative.v_quasi_static = p.v_quasi_static;
-  comparative.contact_force = dir.contact_force;
   Eigen::MatrixXd R_fixed = Eigen::MatrixXd::Identity(2, 2);
   if (p.law == Law::kComparative) {
     ValidateComparative(comparative, ctx);
@@ -264,9 +266,15 @@ PointMass2dResult SimulatePointMass2d(const PointMass2dParams& p, const Directio
   }
   // (state, R_PW) => f_cmd of the selected law.
   auto command = [&](const Eigen::MatrixXd& R_PW, const CartesianState& state, double* nu) {
-    if (p.law == Law::kCcic) return Eigen::Vector2d(CalcCcicForce(impedance, R_PW, state, x_g, nu));
+    if (p.law == Law::kCcic) {
+      ImpedanceParams now = impedance;  // the approach-speed cap, lifted in quasi-steady state
+      if (state.v_W.norm() >= p.v_quasi_static) now.v_max_cap = p.v_max_dynamic;
+      return Eigen::Vector2d(CalcCcicForce(now, R_PW, state, x_g, nu));
+    }
     ComparativeTerms terms;
-    const Eigen::Vector2d f = CalcComparativeForce(comparative, R_PW, state, x_g, &terms);
+    ComparativeParams now = comparative;  // (3.15) in contact, f_max / sqrt(2) out of it
+    now.split_by_contact = state.f_ext_W.norm() > dir.contact_force;
+    const Eigen::Vector2d f = CalcComparativeForce(now, R_PW, state, x_g, &terms);
     if (nu) *nu = terms.nu.minCoeff();
     return f;
   };

@@ -108,8 +108,10 @@ struct PointMass2dParams {
   Eigen::Vector2d mass{10, 10};  // kg, the plant; the controller sees Lambda = diag(mass)
   ImpedanceParams impedance;     // K, D, Lambda_d in the principal frame, f_max
   Law law = Law::kCcic;
-  double v_max_dynamic = std::numeric_limits<double>::infinity();  // comparative law, m/s
-  double v_quasi_static = 0.01;                                    // comparative law, m/s
+  // The approach-speed cap of both laws (CCIC: on v_max of 2.73; comparative: on v_max,i of
+  // 3.17), m/s, lifted while |xdot| < v_quasi_static.
+  double v_max_dynamic = std::numeric_limits<double>::infinity();
+  double v_quasi_static = 0.01;  // m/s
   double k_e = 1e4;              // N/m (3.5)
   double mu = 0;                 // Coulomb friction coefficient (3.8)
   double noise_sigma = 0;        // standard deviation of eps in (3.9)

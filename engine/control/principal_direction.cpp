@@ -64,7 +64,7 @@ void ValidateDirection(const DirectionParams& p, const std::string& context) {
   }
   const std::pair<const char*, double> non_negative[] = {
       {"filter_tau", p.filter_tau},   {"contact_force", p.contact_force},
-      {"e_perp_on", p.e_perp_on},     {"v_off", p.v_off},
+      {"e_perp_on", p.e_perp_on},     {"e_perp_off", p.e_perp_off},
       {"release_time", p.release_time}};
   for (const auto& [name, value] : non_negative) {
     if (!(value >= 0) || !std::isfinite(value)) {
@@ -125,7 +125,7 @@ void PrincipalDirection::Update(const CartesianState& s, const Eigen::VectorXd& 
       calm_since_ = -1;
       times_on_.push_back(s.t);
     } else if (unstable_) {
-      if (s.v_W.norm() < params_.v_off) {
+      if (e_perp_ < params_.e_perp_off) {
         if (calm_since_ < 0) calm_since_ = s.t;
         if (s.t - calm_since_ >= params_.release_time - 1e-12) {
           unstable_ = false;
@@ -138,13 +138,12 @@ void PrincipalDirection::Update(const CartesianState& s, const Eigen::VectorXd& 
     }
   }
 
-  if (unstable_ && params_.stability == StabilityMode::kStabilityControl) {
-    if (e_W.norm() > kTiny) SetDirection(e_W);  // (2.36): p_d = e_p; else keep the last R
-    g_u_ = 1;
-    return;
-  }
-  if (!contact_) return;  // no force direction: hold p
-  const Eigen::VectorXd p_d = Signed(f_filt_W_);
+  // The desired direction: e_p while the stability controller acts (2.36; the last R when
+  // e_p = 0), else the filtered force direction (held out of contact).
+  const bool stabilize = unstable_ && params_.stability == StabilityMode::kStabilityControl;
+  if (stabilize && !(e_W.norm() > kTiny)) return;
+  if (!stabilize && !contact_) return;
+  const Eigen::VectorXd p_d = Signed(stabilize ? e_W : f_filt_W_);
   if (!params_.gradual) {
     g_u_ = 1;
     SetDirection(p_d);

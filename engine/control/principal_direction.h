@@ -20,7 +20,7 @@ namespace clampsim::control {
 
 enum class StabilityMode {
   kNone,
-  kStabilityControl,  // "w. stab": while unstable, p = e_p / |e_p| (2.36)
+  kStabilityControl,  // "w. stab": while unstable, p_d = e_p (2.36), through (3.6) when gradual
   kGainControl,       // "w. gain c.": while unstable, g_u = g_min (p quasi-constant)
 };
 
@@ -31,10 +31,10 @@ struct DirectionParams {
   double filter_tau = 0.01;  // s, first-order low-pass filter of the measured force (0: none)
   double contact_force = 1;  // N, filtered force that counts as contact
   StabilityMode stability = StabilityMode::kNone;
-  // Observer: unstable when |e_perp| = |e_p - (p . e_p) p| > e_perp_on (m). Stable again once
-  // the motion has died out: speed |xdot| < v_off (m/s) for `release_time` s. (With p = e_p
-  // the perpendicular error is zero by construction, so it cannot tell when to let go.)
-  double e_perp_on = 0.2, v_off = 0.05, release_time = 0.1;
+  // Observer (Sec. 2.1.6, 3.1.4): unstable when |e_perp| = |e_p - (p . e_p) p| > e_perp_on (m);
+  // stable again once |e_perp| has stayed below e_perp_off (m) for `release_time` s. The
+  // thesis gives the rule, not the values: these three are ours.
+  double e_perp_on = 0.2, e_perp_off = 0.05, release_time = 0.1;
 };
 // Throws clampsim::Error unless the gains are in [0, 1] with g_min <= g_max, and the times and
 // thresholds are >= 0.

@@ -5,6 +5,9 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "control/cartesian_controller.h"
 #include "geometry/mesh.h"
@@ -55,48 +58,75 @@ std::unique_ptr<control::JointController> MakeCartesianController(lua_State* L, 
                                                                    const std::string& name) {
   const std::string ctx = "robot:controller('" + name + "')";
   const control::CartesianLaw law = control::ParseCartesianLaw(name);
-  CheckKeys(L, 3, {"link", "point", "K", "D", "lambda_d", "K_rot", "D_rot", "lambda_d_rot",
-                   "nullspace", "K_null", "D_null", "ideal", "f_max_clamp", "zone_f_max", "f_max_free", "v_max",
-                   "contact_threshold", "contact_release", "g_u", "filter_tau", "stability",
-                   "v_max_dynamic", "v_quasi_static", "observer_gain", "lambda_damping",
-                   "jc_damping", "contact_point", "model", "sensor_delay"}, ctx);
+  // Every option is one of CartesianOptions(); one the law does not read is an error naming
+  // the laws that do; each one given is read below (checked at the end).
+  std::vector<std::string> known;
+  for (const control::CartesianOption& o : control::CartesianOptions()) known.push_back(o.name);
+  CheckKeys(L, 3, known, ctx);
+  std::set<std::string> given, read;
+  for (const control::CartesianOption& o : control::CartesianOptions()) {
+    if (!HasField(L, 3, o.name)) continue;
+    given.insert(o.name);
+    if (!o.UsedBy(law))
+      throw Error(ctx + ": field '" + o.name + "' is not used by '" + name + "' (used by: " +
+                  control::CartesianOptionLaws(o) + ")");
+  }
+  auto mark = [&](const char* key) {
+    read.insert(key);
+    return key;
+  };
   control::CartesianParams p =
       law == control::CartesianLaw::kCcic ? control::CartesianParams{} : control::ComparativeDefaults();
   p.law = law;
   const robot::RobotDescription& d = sim.robot().description();
   const int n = d.num_dofs();
-  p.link = d.GetLinkIndex(OptStringField(L, 3, "link", d.links.back().name, ctx), ctx + " link");
-  p.p_LE = Vec3Field(L, 3, "point", p.p_LE, ctx);
-  p.K = Vec3Field(L, 3, "K", p.K, ctx);
-  p.D = Vec3Field(L, 3, "D", p.D, ctx);
-  p.Lambda_d = Vec3Field(L, 3, "lambda_d", p.Lambda_d, ctx);
-  p.K_rot = Vec3Field(L, 3, "K_rot", p.K_rot, ctx);
-  p.D_rot = Vec3Field(L, 3, "D_rot", p.D_rot, ctx);
-  p.Lambda_d_rot = Vec3Field(L, 3, "lambda_d_rot", p.Lambda_d_rot, ctx);
-  p.nullspace = OptBoolField(L, 3, "nullspace", p.nullspace, ctx);
-  p.K_null = OptNumberField(L, 3, "K_null", p.K_null, ctx);
-  p.D_null = OptNumberField(L, 3, "D_null", p.D_null, ctx);
-  p.ideal = OptBoolField(L, 3, "ideal", p.ideal, ctx);
-  p.f_max_clamp = OptNumberField(L, 3, "f_max_clamp", p.f_max_clamp, ctx);
-  p.zone_f_max = OptBoolField(L, 3, "zone_f_max", p.zone_f_max, ctx);
-  p.f_max_free = OptNumberField(L, 3, "f_max_free", p.f_max_free, ctx);
-  p.v_max_free = OptNumberField(L, 3, "v_max", p.v_max_free, ctx);
-  p.contact_threshold = OptNumberField(L, 3, "contact_threshold", p.contact_threshold, ctx);
-  p.contact_release = OptNumberField(L, 3, "contact_release", p.contact_threshold / 2, ctx);
-  p.g_u = OptNumberField(L, 3, "g_u", p.g_u, ctx);
-  p.filter_tau = OptNumberField(L, 3, "filter_tau", p.filter_tau, ctx);
-  p.stability = OptBoolField(L, 3, "stability", p.stability, ctx);
-  p.v_max_dynamic = OptNumberField(L, 3, "v_max_dynamic", p.v_max_dynamic, ctx);
-  p.v_quasi_static = OptNumberField(L, 3, "v_quasi_static", p.v_quasi_static, ctx);
-  p.observer_gain = OptVectorField(L, 3, "observer_gain", n, Eigen::VectorXd::Constant(n, 100.0), ctx);
-  p.lambda_damping = OptNumberField(L, 3, "lambda_damping", p.lambda_damping, ctx);
-  p.jc_damping = OptNumberField(L, 3, "jc_damping", p.jc_damping, ctx);
+  const bool ccic = law == control::CartesianLaw::kCcic;
+  const bool comparative = law == control::CartesianLaw::kComparative;
+  p.link = d.GetLinkIndex(OptStringField(L, 3, mark("link"), d.links.back().name, ctx), ctx + " link");
+  p.p_LE = Vec3Field(L, 3, mark("point"), p.p_LE, ctx);
+  p.K = Vec3Field(L, 3, mark("K"), p.K, ctx);
+  p.D = Vec3Field(L, 3, mark("D"), p.D, ctx);
+  if (ccic) p.Lambda_d = Vec3Field(L, 3, mark("lambda_d"), p.Lambda_d, ctx);
+  p.K_rot = Vec3Field(L, 3, mark("K_rot"), p.K_rot, ctx);
+  p.D_rot = Vec3Field(L, 3, mark("D_rot"), p.D_rot, ctx);
+  if (ccic) p.Lambda_d_rot = Vec3Field(L, 3, mark("lambda_d_rot"), p.Lambda_d_rot, ctx);
+  p.nullspace = OptBoolField(L, 3, mark("nullspace"), p.nullspace, ctx);
+  p.K_null = OptNumberField(L, 3, mark("K_null"), p.K_null, ctx);
+  const std::string rest = OptStringField(L, 3, mark("rest"), "ik", ctx);
+  if (rest != "ik" && rest != "start")
+    throw Error(ctx + ": field 'rest' must be \"ik\" or \"start\", got '" + rest + "'");
+  p.rest_ik = rest == "ik";
+  p.D_null = OptNumberField(L, 3, mark("D_null"), p.D_null, ctx);
+  if (ccic) p.ideal = OptBoolField(L, 3, mark("ideal"), p.ideal, ctx);
+  if (ccic || comparative) {
+    p.f_max_clamp = OptNumberField(L, 3, mark("f_max_clamp"), p.f_max_clamp, ctx);
+    p.zone_f_max = OptBoolField(L, 3, mark("zone_f_max"), p.zone_f_max, ctx);
+    p.f_max_free = OptNumberField(L, 3, mark("f_max_free"), p.f_max_free, ctx);
+    p.v_quasi_static = OptNumberField(L, 3, mark("v_quasi_static"), p.v_quasi_static, ctx);
+    p.stiff_free = OptBoolField(L, 3, mark("stiff_free"), p.stiff_free, ctx);
+  }
+  if (!comparative) p.v_max_free = OptNumberField(L, 3, mark("v_max"), p.v_max_free, ctx);
+  p.contact_threshold = OptNumberField(L, 3, mark("contact_threshold"), p.contact_threshold, ctx);
+  p.contact_release =
+      OptNumberField(L, 3, mark("contact_release"), p.contact_threshold / 2, ctx);
+  if (ccic) {
+    p.g_u = OptNumberField(L, 3, mark("g_u"), p.g_u, ctx);
+    p.filter_tau = OptNumberField(L, 3, mark("filter_tau"), p.filter_tau, ctx);
+    p.stability = OptBoolField(L, 3, mark("stability"), p.stability, ctx);
+  }
+  if (comparative) {
+    p.v_max_dynamic = OptNumberField(L, 3, mark("v_max_dynamic"), p.v_max_dynamic, ctx);
+    p.split_free = OptBoolField(L, 3, mark("split_free"), p.split_free, ctx);
+  }
+  p.observer_gain = OptVectorField(L, 3, mark("observer_gain"), n, Eigen::VectorXd::Constant(n, 100.0), ctx);
+  p.lambda_damping = OptNumberField(L, 3, mark("lambda_damping"), p.lambda_damping, ctx);
+  p.jc_damping = OptNumberField(L, 3, mark("jc_damping"), p.jc_damping, ctx);
   p.dt = sim.options().dt;
   auto controller = std::make_unique<control::CartesianController>(p, sim.model(), sim.q());
 
   // Where the contact is: "flange" (the end-effector point), "ground_truth" (contact module),
   // or a fixed point {link = name, p_L = {x, y, z}}.
-  const int type = lua_getfield(L, 3, "contact_point");
+  const int type = lua_getfield(L, 3, mark("contact_point"));
   if (type == LUA_TSTRING) {
     const std::string method = lua_tostring(L, -1);
     if (method == "ground_truth") {
@@ -180,7 +210,7 @@ std::unique_ptr<control::JointController> MakeCartesianController(lua_State* L, 
   lua_pop(L, 1);
 
   // The controller's own model, when it should differ from the plant.
-  if (lua_getfield(L, 3, "model") == LUA_TTABLE) {
+  if (lua_getfield(L, 3, mark("model")) == LUA_TTABLE) {
     const std::string mctx = ctx + " model";
     CheckKeys(L, -1, {"mass_scale"}, mctx);
     const double scale = OptNumberField(L, -1, "mass_scale", 1, mctx);
@@ -196,7 +226,10 @@ std::unique_ptr<control::JointController> MakeCartesianController(lua_State* L, 
     throw Error(ctx + ": model must be a table {mass_scale}");
   }
   lua_pop(L, 1);
-  const double delay = OptNumberField(L, 3, "sensor_delay", 0, ctx);
+  const double delay = OptNumberField(L, 3, mark("sensor_delay"), 0, ctx);
+  for (const std::string& key : given)
+    if (!read.count(key))  // a defect of this binding, not of the script
+      throw Error(ctx + ": field '" + key + "' is accepted but not read");
   if (!(delay >= 0) || delay != std::floor(delay))
     throw Error(ctx + ": sensor_delay must be a whole number of control steps >= 0");
   controller->SetSensorDelay(static_cast<int>(delay));

@@ -131,7 +131,7 @@ int l_point_mass_2d(lua_State* L) {
     CheckTableArg(L, {"controller", "mass", "K", "D", "lambda_d", "f_max", "k_e", "mu", "noise",
                       "seed", "obstacles", "x0", "v0", "x_g", "dt", "duration", "integrator",
                       "substeps", "window", "filter_tau", "contact_force", "g_min", "g_max",
-                      "e_perp_on", "v_off", "release_time", "v_max_dynamic",
+                      "e_perp_on", "e_perp_off", "release_time", "v_max_dynamic",
                       "v_quasi_static", "k_f", "k_v", "k_i", "f_d"}, ctx);
     if (!HasField(L, 1, "controller")) throw Error(ctx + ": field 'controller' is required");
     const std::string name = OptStringField(L, 1, "controller", "", ctx);
@@ -151,7 +151,7 @@ int l_point_mass_2d(lua_State* L) {
     dir.g_min = OptNumberField(L, 1, "g_min", dir.g_min, ctx);
     dir.g_max = OptNumberField(L, 1, "g_max", dir.g_max, ctx);
     dir.e_perp_on = OptNumberField(L, 1, "e_perp_on", dir.e_perp_on, ctx);
-    dir.v_off = OptNumberField(L, 1, "v_off", dir.v_off, ctx);
+    dir.e_perp_off = OptNumberField(L, 1, "e_perp_off", dir.e_perp_off, ctx);
     dir.release_time = OptNumberField(L, 1, "release_time", dir.release_time, ctx);
 
     control::PointMass2dParams p;

@@ -5,6 +5,7 @@
 #include "clamp/obb_tree_cache.h"
 #include "lua/bindings.h"
 #include "lua/lua_util.h"
+#include "sim/clamp_oracle.h"
 #include "sim/simulation.h"
 
 namespace clampsim::lua {
@@ -21,8 +22,8 @@ int WholeField(lua_State* L, int table, const char* key, int fallback, int lo, i
 
 // sim:clamp_monitor{depth, r_fine, r_coarse, env_r_fine, env_r_coarse, importance,
 // location_only, distance, sort,
-// velocity, min_speed, early_outs, velocity_eoc, link_pairs, cache, forest_max_samples,
-// fcl_max_faces}
+// velocity, normals, min_speed, d_max_memory, early_outs, velocity_eoc, link_pairs, cache,
+// forest_max_samples, fcl_max_faces}
 int l_clamp_monitor(lua_State* L) {
   return Guard(L, [L] {
     const std::string ctx = "sim:clamp_monitor";
@@ -32,7 +33,7 @@ int l_clamp_monitor(lua_State* L) {
       luaL_checktype(L, 2, LUA_TTABLE);
       CheckKeys(L, 2,
                 {"depth", "r_fine", "r_coarse", "importance", "location_only", "distance", "sort",
-                 "velocity", "min_speed", "early_outs", "velocity_eoc", "link_pairs", "cache",
+                 "velocity", "normals", "min_speed", "d_max_memory", "early_outs", "velocity_eoc", "link_pairs", "cache",
                  "forest_max_samples", "fcl_max_faces", "seed", "env_r_fine", "env_r_coarse"},
                 ctx);
       clamp::ObbTreeParams& p = o.tree;
@@ -51,7 +52,13 @@ int l_clamp_monitor(lua_State* L) {
       if (velocity != "node" && velocity != "link")
         throw Error(ctx + ": field 'velocity' must be \"node\" or \"link\", got '" + velocity + "'");
       id.velocity = velocity == "node" ? clamp::NodeVelocity::kNode : clamp::NodeVelocity::kLink;
+      const std::string normals = OptStringField(L, 2, "normals", "margin", ctx);
+      if (normals != "margin" && normals != "thesis")
+        throw Error(ctx + ": field 'normals' must be \"margin\" or \"thesis\", got '" + normals +
+                    "'");
+      id.normals = normals == "margin" ? clamp::NormalTest::kMargin : clamp::NormalTest::kThesis;
       id.min_speed = OptNumberField(L, 2, "min_speed", id.min_speed, ctx);
+      id.d_max_memory = OptBoolField(L, 2, "d_max_memory", id.d_max_memory, ctx);
       clamp::EarlyOutSwitches& eo = id.early_outs;
       if (HasField(L, 2, "velocity_eoc"))
         eo.direction = eo.link_normals = eo.env_normals =
@@ -110,6 +117,7 @@ int l_clamp_state(lua_State* L) {
       SetBoolField(L, "cached", s.cached);
       SetBoolField(L, "by_link", s.by_link);
       SetBoolField(L, "slow", s.slow);
+      SetBoolField(L, "held", s.held);
       lua_pushstring(L, s.partner.c_str());
       lua_setfield(L, -2, "partner");
       SetNumberField(L, "d_min", s.d_min);
@@ -197,6 +205,38 @@ int l_clamp_replay(lua_State* L) {
   });
 }
 
+// sim:clamp_oracle{configurations = 100000, seed = 1, qdot_max = 1.5}: the brute-force check
+// of the monitor at random configurations (sim/clamp_oracle.h). Returns {configurations,
+// link_checks, flagged, near_safe, misses, first_miss}.
+int l_clamp_oracle(lua_State* L) {
+  return Guard(L, [L] {
+    const std::string ctx = "sim:clamp_oracle";
+    sim::Simulation& sim = *CheckSim(L, 1);
+    sim::ClampMonitor* m = sim.mutable_clamp_monitor();
+    if (!m) throw Error(ctx + ": no clamp monitor (call sim:clamp_monitor first)");
+    if (m->options().distance == "fcl_mesh")
+      throw Error(ctx + ": the oracle checks the OBB-tree traversal, not distance 'fcl_mesh'");
+    sim::ClampOracleOptions o;
+    if (!lua_isnoneornil(L, 2)) {
+      luaL_checktype(L, 2, LUA_TTABLE);
+      CheckKeys(L, 2, {"configurations", "seed", "qdot_max"}, ctx);
+      o.configurations = WholeField(L, 2, "configurations", 100000, 0, 100000000, ctx);
+      o.seed = static_cast<std::uint64_t>(WholeField(L, 2, "seed", 1, 0, 2147483647, ctx));
+      o.qdot_max = OptNumberField(L, 2, "qdot_max", o.qdot_max, ctx);
+    }
+    const sim::ClampOracleResult r = sim::RunClampOracle(m, sim.model(), o);
+    lua_newtable(L);
+    SetNumberField(L, "configurations", static_cast<double>(r.configurations));
+    SetNumberField(L, "link_checks", static_cast<double>(r.link_checks));
+    SetNumberField(L, "flagged", static_cast<double>(r.flagged));
+    SetNumberField(L, "near_safe", static_cast<double>(r.near_safe));
+    SetNumberField(L, "misses", static_cast<double>(r.misses));
+    lua_pushstring(L, r.first_miss.c_str());
+    lua_setfield(L, -2, "first_miss");
+    return 1;
+  });
+}
+
 }  // namespace
 
 void RegisterMonitor(lua_State* L) {
@@ -205,6 +245,7 @@ void RegisterMonitor(lua_State* L) {
   static const luaL_Reg sim_methods[] = {{"clamp_monitor", l_clamp_monitor},
                                          {"clamp_state", l_clamp_state},
                                          {"clamp_replay", l_clamp_replay},
+                                         {"clamp_oracle", l_clamp_oracle},
                                          {nullptr, nullptr}};
   luaL_setfuncs(L, sim_methods, 0);
   lua_pop(L, 2);

@@ -54,13 +54,9 @@ bool Zone::Contains(const Eigen::Vector3d& p_W) const {
 ZoneLimits ResolveZone(const Zone& zone, const BodyPartDatabase& db) {
   if (zone.items.empty()) throw Error("zone '" + zone.name + "' holds no body-part items");
   ZoneLimits limits;
-  limits.size_min = std::numeric_limits<double>::infinity();
-  limits.f_max = std::numeric_limits<double>::infinity();
   for (const std::string& name : zone.items) {
     const BodyPartItem& item = db.item(name);
-    limits.size_min = std::min(limits.size_min, item.size_min);
-    limits.size_max = std::max(limits.size_max, item.size_max);
-    limits.f_max = std::min(limits.f_max, item.f_max);
+    limits = CombineZoneLimits(limits, {item.size_min, item.size_max, item.f_max});
   }
   return limits;
 }

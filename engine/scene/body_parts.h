@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "common/zone_limits.h"
 #include "contact/collision_world.h"
 
 namespace clampsim::scene {
@@ -56,11 +57,8 @@ struct Zone {
   bool Contains(const Eigen::Vector3d& p_W) const;
 };
 
-// What a zone makes the monitor assume: the smallest size_min, the largest size_max and the
-// smallest f_max of its items.
-struct ZoneLimits {
-  double size_min = 0, size_max = 0, f_max = 0;
-};
+// What a zone makes the monitor assume: its items combined by CombineZoneLimits.
+using ZoneLimits = clampsim::ZoneLimits;
 
 ZoneLimits ResolveZone(const Zone& zone, const BodyPartDatabase& db);  // throws if no items
 // Limits at a point: every zone containing it, combined the same way (stacked zones); empty

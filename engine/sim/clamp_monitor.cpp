@@ -123,13 +123,11 @@ ClampMonitor::ClampMonitor(const robot::RobotDescription& robot,
     z.box.p_WBo = zone.X_WZ.translation();
     z.box.R_WB = zone.X_WZ.linear();
     z.box.half = zone.size / 2;
-    scene::ZoneLimits limits;
     try {
-      limits = scene::ResolveZone(zone, db);
+      z.limits = scene::ResolveZone(zone, db);
     } catch (const Error& e) {
       throw Error(ctx + ": zone '" + zone.name + "': " + e.what());
     }
-    z.limits = {limits.size_min, limits.size_max, limits.f_max};
     impl_->zones.push_back(z);
   }
   // Trees: from the cache or built.
@@ -207,6 +205,22 @@ const clamp::EocCounts& ClampMonitor::counts() const {
   return impl_->baseline ? impl_->no_counts : impl_->identifier->counts();
 }
 
+const clamp::ObbTree* ClampMonitor::link_tree(int link) const {
+  if (link < 0 || link >= static_cast<int>(impl_->link_trees.size())) return nullptr;
+  return impl_->link_trees[link];
+}
+
+std::vector<ClampMonitor::EnvTree> ClampMonitor::env_trees() const {
+  std::vector<EnvTree> out;
+  for (const std::string& name : impl_->env_tree_names) {
+    const auto& [tree, X_WE] = impl_->env_by_name.at(name);
+    out.push_back({tree, X_WE});
+  }
+  return out;
+}
+
+void ClampMonitor::Reset() { impl_->identifier->Reset(); }
+
 int ClampMonitor::FindLink(const std::string& name, const std::string& context) const {
   const auto& names = impl_->link_names;
   for (size_t l = 0; l < names.size(); ++l)
@@ -241,7 +255,7 @@ void ClampMonitor::EvaluateMotions(const std::vector<Eigen::Isometry3d>& X_WL,
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = ThreadCpuSeconds();
   // Zone limits: every zone the link's root box overlaps, combined as the thesis combines the
-  // items of one zone (smallest size_min, largest size_max, smallest f_max).
+  // items of one zone.
   std::vector<clamp::TreeMotion> motions(n);
   for (size_t l = 0; l < n; ++l) {
     clamp::ClampLimits& lim = impl_->limits[l];
@@ -252,18 +266,8 @@ void ClampMonitor::EvaluateMotions(const std::vector<Eigen::Isometry3d>& X_WL,
     clamp::Obb root;
     if (!links_[l].monitored || !impl_->identifier->LinkRootBox(static_cast<int>(l), X_WL[l], &root))
       continue;
-    bool any = false;
-    for (const Impl::ZoneBox& z : impl_->zones) {
-      if (!clamp::CalcObbOverlap(root, z.box)) continue;
-      if (!any) {
-        lim = z.limits;
-        any = true;
-      } else {
-        lim.size_min = std::min(lim.size_min, z.limits.size_min);
-        lim.size_max = std::max(lim.size_max, z.limits.size_max);
-        lim.f_max = std::min(lim.f_max, z.limits.f_max);
-      }
-    }
+    for (const Impl::ZoneBox& z : impl_->zones)
+      if (clamp::CalcObbOverlap(root, z.box)) lim = CombineZoneLimits(lim, z.limits);
   }
   if (impl_->baseline) {
     impl_->baseline->Evaluate(X_WL, impl_->limits);
@@ -290,6 +294,7 @@ void ClampMonitor::EvaluateMotions(const std::vector<Eigen::Isometry3d>& X_WL,
       s.cached = r.cached;
       s.by_link = r.by_link;
       s.slow = r.slow;
+      s.held = r.held;
       if (r.danger) {
         s.partner = r.pair.other_is_link ? impl_->link_names[r.pair.other]
                                          : impl_->env_tree_names[r.pair.other];
@@ -312,12 +317,7 @@ bool ClampMonitor::DangerousBoxes(int link, clamp::Obb* leaf_W, clamp::Obb* part
   const LinkClampState& s = links_[link];
   if (!s.danger || s.leaf_a < 0 || impl_->X_WL.size() != links_.size()) return false;
   auto place = [](const clamp::ObbTree& tree, int leaf, const Eigen::Isometry3d& X_WM) {
-    const clamp::Obb& box_M = tree.levels.back()[leaf].box;
-    clamp::Obb box_W;
-    box_W.p_WBo = X_WM * box_M.p_WBo;
-    box_W.R_WB = X_WM.linear() * box_M.R_WB;
-    box_W.half = box_M.half;
-    return box_W;
+    return clamp::TransformObb(X_WM, tree.levels.back()[leaf].box);
   };
   *leaf_W = place(*impl_->link_trees[link], s.leaf_a, impl_->X_WL[link]);
   if (s.by_link) {

@@ -46,6 +46,7 @@ struct LinkClampState {
   bool cached = false;     // decided by the cached leaf pair (Algorithm 2)
   bool by_link = false;    // with another link (second clamping case)
   bool slow = false;
+  bool held = false;       // checked without (2.80): flagged at the last step (d_max_memory)
   std::string partner;     // environment part (tree name) or link of the dangerous pair
   int leaf_a = -1, leaf_b = -1;
   double d_min = 0, d_max = 0;  // of the dangerous leaf pair (or the baseline's nearest part)
@@ -96,6 +97,18 @@ class ClampMonitor {
   // at the poses of the last evaluation; false when the link is not flagged or the baseline
   // decided (it has no leaves).
   bool DangerousBoxes(int link, clamp::Obb* leaf_W, clamp::Obb* partner_W) const;
+
+  // The trees the identification runs on (the brute-force oracle reads their samples): a
+  // link's tree in its link frame (nullptr without geometry), and every environment tree with
+  // its pose in W.
+  const clamp::ObbTree* link_tree(int link) const;
+  struct EnvTree {
+    const clamp::ObbTree* tree = nullptr;
+    Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();
+  };
+  std::vector<EnvTree> env_trees() const;
+  // Forgets the cached pairs, queue orders and flags of the last step (a fresh start).
+  void Reset();
 
   // The link index for a name: the URDF name, or a unique suffix ("link7" for panda_link7).
   // Throws naming the known links.

@@ -7,7 +7,14 @@
 --    must be zero. q and qdot are recorded as the controller measures them.
 -- 2. Replay the recording through a monitor per parameter set (one evaluation per configuration):
 --    depth 3, 6, 9 and the location-only trees 6_l and 9_l; sort on/off; SAT vs GJK; distance EOC only
---    ("no vel.") vs all EOCs; and the FCL mesh baseline (meshes of <= 1000 faces).
+--    ("no vel.") vs all EOCs; and the FCL mesh baseline (meshes of <= 1000 faces). The velocity
+--    EOC sets of Figs. 3.14-3.16 (*_vel) run the thesis' one velocity per link (velocity =
+--    "link"); ours, the conservative per-node velocity balls (the default), are the extra rows
+--    *_vel_node.
+-- 3. With --set oracle=N: the brute-force oracle of the monitor at its default early-outs
+--    (sim:clamp_oracle) over N random configurations and joint velocities among the shapes, for
+--    a zone holding m_hand, on trees of 1 cm link / 1.5 cm environment samples (depth 6), in
+--    clamp_identification.oracle.{configurations, misses, near_safe, flagged, link_checks}.
 -- Writes clamp_identification.csv (one row per parameter set and zone: mean, std, p99, max time
 -- per configuration in us, mean EOC checks by outcome, flagged steps), danger_<zone>.csv
 -- timelines per link for the thesis' set 3 (9, sort, GJK), ours and the baseline, and in
@@ -70,14 +77,19 @@ local sets = {
     location_only = true },
   { key = "9l_sort_gjk_novel", depth = 9, sort = true, distance = "gjk", early_outs = no_vel,
     location_only = true },
-  { key = "9_sort_sat_vel", depth = 9, sort = true, distance = "sat", early_outs = {} },
-  { key = "9_sort_gjk_vel", depth = 9, sort = true, distance = "gjk", early_outs = {} },
+  { key = "9_sort_sat_vel", depth = 9, sort = true, distance = "sat", early_outs = {},
+    velocity = "link" },
+  { key = "9_sort_gjk_vel", depth = 9, sort = true, distance = "gjk", early_outs = {},
+    velocity = "link" },
   { key = "fcl_mesh", depth = 9, sort = true, distance = "fcl_mesh", early_outs = no_vel },
+  { key = "9_sort_sat_vel_node", depth = 9, sort = true, distance = "sat", early_outs = {} },
+  { key = "9_sort_gjk_vel_node", depth = 9, sort = true, distance = "gjk", early_outs = {} },
 }
-if quick then sets = { sets[5], sets[6], sets[9], sets[11] } end
--- --set sets=bench: the monitor's defaults (depth 9, sort, SAT, all EOCs) and the baseline,
--- as `clampsim bench clamp` runs them.
-if clampsim.param("sets", "all") == "bench" then sets = { sets[9], sets[11] } end
+if quick then sets = { sets[5], sets[6], sets[9], sets[11], sets[12] } end
+-- --set sets=bench: the monitor's defaults (depth 9, sort, SAT, all EOCs), the same with the
+-- thesis' one velocity per link (the cost of the conservative velocities), and the baseline, as
+-- `clampsim bench clamp` runs them.
+if clampsim.param("sets", "all") == "bench" then sets = { sets[12], sets[9], sets[11] } end
 
 local function stats(v)
   local n, sum, sq, max = #v, 0, 0, 0
@@ -107,7 +119,7 @@ for zi, zone in ipairs(zones) do
               items = zone.items }
     sim:clamp_monitor{ depth = set.depth, sort = set.sort, distance = set.distance,
                        early_outs = set.early_outs, location_only = set.location_only,
-                       link_pairs = false }
+                       velocity = set.velocity, link_pairs = false }
     local r = sim:clamp_replay{ q = qs, qdot = qdots }
     local mean, std, p99, max = stats(r.time_us)
     local checks = stats(r.checks)
@@ -208,6 +220,22 @@ for key, times in pairs(pooled) do
   out:record(k .. ".cpu_mean_us", cpu_mean)
   out:record(k .. ".cpu_p99_us", cpu_p99)
   out:record(k .. ".cpu_max_us", cpu_max)
+end
+local oracle = clampsim.param("oracle", 0)
+if oracle > 0 then
+  local sim = clampsim.new{ dt = 1e-3, duration = 0, out = "" }
+  panda_scene(sim)
+  sim:zone{ name = "cell", box = { center = { 0.5, 0, 0.5 }, size = { 3, 3, 3 } },
+            items = { "m_hand" } }
+  sim:clamp_monitor{ depth = 6, r_fine = 0.01, r_coarse = 0.03, env_r_fine = 0.015,
+                     env_r_coarse = 0.045 }
+  local r = sim:clamp_oracle{ configurations = oracle, seed = 1 }
+  for _, k in ipairs({ "configurations", "misses", "near_safe", "flagged", "link_checks" }) do
+    out:record("clamp_identification.oracle." .. k, r[k])
+  end
+  print(("oracle: %d configurations, %d link checks, %d flagged, %d safe within the window, "
+         .. "%d misses %s"):format(r.configurations, r.link_checks, r.flagged, r.near_safe,
+         r.misses, r.first_miss))
 end
 out:record("clamp_identification.configurations", #qs)
 out:record("clamp_identification.contact_samples", contacts)

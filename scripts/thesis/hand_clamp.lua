@@ -7,7 +7,8 @@
 --   "clamping": a hand (m_hand, sprung) lying on the wall, palm 1 mm off its face;
 --   "free":     the same hand at the same place on a stiff mount (5000 N/m, the person's arm),
 --               with no wall behind it: free space, nothing to clamp the hand against.
--- Both laws (ccic: Table 3.7; comparative: Table 3.8), exact controller model, contact point
+-- Both laws (ccic: Table 3.7; comparative: Table 3.8, f_lim = f_max / sqrt 3 per axis in the
+-- non-clamping contact), with footnote 11 (stiff_free), exact controller model, contact point
 -- from the contact module. Forces are the contact module's normal forces on the hand.
 --   clampsim run scripts/thesis/hand_clamp.lua [--set duration=5] [--set monitor=false]
 --     [--set only=clamping_ccic] [--set coarse=true] [--set hand_mount=fixed]
@@ -58,8 +59,10 @@ local function run(scene_name, law)
     end
   end
   panda:set_q(home)
+  -- stiff_free: the thesis' footnote 11 (K_1 = K_2, D_1 = D_2 in non-clamping cases).
   local ctl = panda:controller(law, { contact_point = contact_point, zone_f_max = false,
-                                      f_max_clamp = f_max_clamp, f_max_free = f_max_free })
+                                      f_max_clamp = f_max_clamp, f_max_free = f_max_free,
+                                      stiff_free = true })
   -- The flange's path: straight along +x at the home height to 15 cm behind the wall's face, so
   -- that on the clamped hand the impedance spring asks for more than 50 N with both laws'
   -- gains (K_1 = 600 and 400 N/m).

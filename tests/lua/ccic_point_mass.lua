@@ -1,7 +1,7 @@
 -- Regression: the CCIC on the 2-D point mass (thesis Sec. 3.1.4). Simulation 1: contact at
 -- t = 0.47 s, the force-direction controllers settle at f_max = 100 N, "vel. dir." at
 -- f_max / cos(45 deg); the comparative law (3.10, 3.17) stays below f_max. Simulation 2 (corner, friction, noise): "c.1 force w. stab" keeps
--- |f_ext| in [2 s, 3 s] near the thesis' mean of 109 N (range 83-132 N). "force track".
+-- |f_ext| in [2 s, 3 s] near the thesis' mean of 109 N, with a narrower range than without. "force track".
 -- Bad input errors.
 local s2 = 1 / math.sqrt(2)
 local line = { point = { 0, 0.6 }, normal = { s2, s2 } }
@@ -17,9 +17,9 @@ for _, label in ipairs{ "vel. dir.", "force dir.", "c.1 force dir.", "c.2 force 
 end
 local stab = clampsim.point_mass_2d{ controller = "c.1 force w. stab", obstacles = corner, mu = 0.1,
                                      noise = 0.2, seed = 1, duration = 3 }
-assert(stab.stats.f_mean > 95 and stab.stats.f_mean < 115, ("mean %.1f N"):format(stab.stats.f_mean))
-assert(stab.stats.f_min > 70 and stab.stats.f_max < 160,
-       ("range %.1f-%.1f N"):format(stab.stats.f_min, stab.stats.f_max))
+-- The thesis' printed mean, 109 N, within 10% (the range, 83-132 N there, depends on the noise
+-- draw and the observer's thresholds, which the thesis does not give: see below for ours).
+assert(math.abs(stab.stats.f_mean - 109) < 10.9, ("mean %.1f N"):format(stab.stats.f_mean))
 assert(#stab.stab_on >= 1, "the stability observer must trigger")
 local plain = clampsim.point_mass_2d{ controller = "c.1 force dir.", obstacles = corner, mu = 0.1,
                                       noise = 0.2, seed = 1, duration = 3 }

@@ -133,17 +133,89 @@ TEST(ClampIdentificationTest, NormalEocsKeepTheFacingSurfaces) {
   EXPECT_GT(up.counts().by_outcome[kEocEnvNormals], 0);
 }
 
-// Tests the speed threshold: with velocity EOCs on, a resting link is not flagged (slow), a
-// moving one is; without velocity EOCs the threshold does not apply.
-TEST(ClampIdentificationTest, SlowLinksAreNotFlaggedWithVelocityEocs) {
+// Tests the speed threshold: by default (min_speed = 0, the thesis) a slowly approaching link
+// is flagged; with a threshold above its speed it is skipped as slow; without velocity EOCs the
+// threshold does not apply.
+TEST(ClampIdentificationTest, SlowLinksAreFlaggedUnlessAThresholdIsSet) {
   const Scene& scene = Scene::Get();
   ClampIdentifier id = scene.Identifier(ClampIdentificationOptions());
-  id.Evaluate({Lying(0.1, {0, 0, -1e-3})}, {kHead});
-  EXPECT_TRUE(id.results()[0].slow);
-  EXPECT_FALSE(id.results()[0].danger);
-  ClampIdentifier distance_only = scene.Identifier(DistanceOnly());
-  distance_only.Evaluate({Lying(0.1)}, {kHead});
+  id.Evaluate({Lying(0.15, {0, 0, -1e-3})}, {kHead});
+  EXPECT_FALSE(id.results()[0].slow);
+  EXPECT_TRUE(id.results()[0].danger);
+  ClampIdentificationOptions threshold;
+  threshold.min_speed = 5e-3;
+  ClampIdentifier slow = scene.Identifier(threshold);
+  slow.Evaluate({Lying(0.15, {0, 0, -1e-3})}, {kHead});
+  EXPECT_TRUE(slow.results()[0].slow);
+  EXPECT_FALSE(slow.results()[0].danger);
+  ClampIdentificationOptions distance = DistanceOnly();
+  distance.min_speed = 5e-3;
+  ClampIdentifier distance_only = scene.Identifier(distance);
+  distance_only.Evaluate({Lying(0.15)}, {kHead});
   EXPECT_TRUE(distance_only.results()[0].danger);
+}
+
+// Tests the case the conservative velocities exist for: the link spins about the horizontal
+// axis through its centre (one end sweeping down toward the slab at 0.29 m/s) while its centre
+// drifts up at 1 cm/s. One velocity per link (the centre's, moving away) dismisses it by the
+// direction EOC; the per-node velocity balls keep it flagged, with every EOC on.
+TEST(ClampIdentificationTest, SpinningLinkDriftingAwayIsFlagged) {
+  const Scene& scene = Scene::Get();
+  TreeMotion m = Lying(0.15);
+  const Eigen::Vector3d w(0, 2, 0), v_centre(0, 0, 0.01);
+  const Eigen::Vector3d p_centre = m.X_WM * Eigen::Vector3d(0, 0, 0.15);
+  m.w_WM = w;
+  m.v_WMo = v_centre + w.cross(m.X_WM.translation() - p_centre);
+  ClampIdentifier node = scene.Identifier(ClampIdentificationOptions());
+  node.Evaluate({m}, {kHead});
+  EXPECT_TRUE(node.results()[0].danger);
+  ClampIdentificationOptions thesis;
+  thesis.velocity = NodeVelocity::kLink;
+  ClampIdentifier link = scene.Identifier(thesis);
+  link.Evaluate({m}, {kHead});
+  EXPECT_FALSE(link.results()[0].danger);
+  EXPECT_GT(link.counts().by_outcome[kEocDirection], 0);
+}
+
+// Tests the d~max memory (2.80): limits with size_min 0.9 m flag a link 0.8 m above the slab;
+// lowered onto the slab, every leaf pair is closer than size_min. Without the memory (2.80)
+// rules the link out; with it the link stays flagged (held) while it stays flagged, and a fresh
+// start forgets it.
+TEST(ClampIdentificationTest, DmaxMemoryKeepsAFlaggedLinkFlagged) {
+  const Scene& scene = Scene::Get();
+  const ClampLimits wide{0.9, 1.5, 65};
+  ClampIdentificationOptions memory = DistanceOnly(), none = DistanceOnly();
+  none.d_max_memory = false;
+  for (const bool with : {true, false}) {
+    ClampIdentifier id = scene.Identifier(with ? memory : none);
+    id.Evaluate({Lying(0.8)}, {wide});
+    ASSERT_TRUE(id.results()[0].danger);
+    id.Evaluate({Lying(0.0)}, {wide});
+    EXPECT_EQ(id.results()[0].danger, with);
+    EXPECT_EQ(id.results()[0].held, with);
+    if (!with) EXPECT_GT(id.counts().by_outcome[kEocDistanceMax], 0);
+    id.Evaluate({Lying(0.0)}, {wide});
+    EXPECT_EQ(id.results()[0].danger, with);
+    id.Reset();
+    id.Evaluate({Lying(0.0)}, {wide});
+    EXPECT_FALSE(id.results()[0].danger);
+  }
+}
+
+// Tests the thesis' subset tests (2.86-2.88) as an option: moving straight up away from the
+// slab (direction EOC off), both normal EOCs rule node pairs out, as with the margin test;
+// moving down onto it the link is flagged.
+TEST(ClampIdentificationTest, ThesisNormalSubsetTests) {
+  const Scene& scene = Scene::Get();
+  ClampIdentificationOptions thesis;
+  thesis.normals = NormalTest::kThesis;
+  thesis.early_outs.direction = false;
+  ClampIdentifier id = scene.Identifier(thesis);
+  id.Evaluate({Lying(0.15, {0, 0, 0.1})}, {kHead});
+  EXPECT_GT(id.counts().by_outcome[kEocLinkNormals], 0);
+  EXPECT_GT(id.counts().by_outcome[kEocEnvNormals], 0);
+  id.Evaluate({Lying(0.15, {0, 0, -0.1})}, {kHead});
+  EXPECT_TRUE(id.results()[0].danger);
 }
 
 // Random link poses above and beside the slab, random velocities.

@@ -21,22 +21,53 @@ CartesianState At(const Eigen::Vector3d& e, const Eigen::Vector3d& v, const Eige
   return s;
 }
 
-// Tests that below the limits the law is exactly (3.10): -(R^T K R e + R^T D R xdot), for
-// isotropic damping (where D_R is diagonal).
+// Tests that below the limits the law is exactly (3.10), -(R^T K R e + R^T D R xdot), with
+// the full matrices, for anisotropic K and D and rotated frames R (K_R, D_R not diagonal).
 TEST(ComparativeLaw, EqualsTheImpedanceBelowTheLimits) {
-  ComparativeParams p;
-  p.K = Eigen::Vector3d(400, 1000, 1000);
-  p.D = Eigen::Vector3d(50, 50, 50);
-  p.f_max = 1e6;
-  const Eigen::Matrix3d R = UpdatePrincipalFrame(Eigen::MatrixXd::Identity(3, 3), Eigen::Vector3d(1, 2, -1));
-  const Eigen::Vector3d e(0.02, -0.01, 0.03), v(0.1, 0.2, -0.1);
-  const Eigen::VectorXd f = CalcComparativeForce(p, R, At(e, v, Eigen::Vector3d::Zero()), Eigen::Vector3d::Zero());
-  const Eigen::Vector3d expected = -(R.transpose() * p.K.asDiagonal() * R * e + R.transpose() * p.D.asDiagonal() * R * v);
-  EXPECT_LT((f - expected).norm(), 1e-9);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0, 1);
+  for (int trial = 0; trial < 50; ++trial) {
+    ComparativeParams p;
+    p.K = Eigen::Vector3d(400, 1000, 1500);
+    p.D = Eigen::Vector3d(40, 63, 90);
+    p.f_max = 1e6;
+    const Eigen::Matrix3d R = UpdatePrincipalFrame(Eigen::MatrixXd::Identity(3, 3),
+                                                   Eigen::Vector3d(n(rng), n(rng), n(rng)));
+    const Eigen::Vector3d e = 0.02 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    const Eigen::Vector3d v = 0.1 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    const Eigen::Vector3d f_c(n(rng), n(rng), n(rng));
+    for (const bool split : {false, true}) {
+      p.split_by_contact = split;
+      const Eigen::VectorXd f = CalcComparativeForce(p, R, At(e, v, 10 * f_c), Eigen::Vector3d::Zero());
+      const Eigen::Matrix3d K_R = R.transpose() * p.K.asDiagonal() * R;
+      const Eigen::Matrix3d D_R = R.transpose() * p.D.asDiagonal() * R;
+      const Eigen::Vector3d expected = -(K_R * e + D_R * v);
+      EXPECT_LT((f - expected).norm(), 1e-12 * expected.norm()) << "trial " << trial;
+    }
+  }
 }
 
-// Tests the limit (3.14-3.16) at rest: |f_i| <= f_lim,i = f_max |f_c,i| / |f_c| in contact and
-// f_max / sqrt(3) without contact, hence |f| <= f_max, for random errors, frames and forces.
+// Tests the stiffness the law presents with Table 3.8's gains and R at 45 degrees in the x-y
+// plane: K_R, symmetric, 400 N/m along p (the diagonal-only reading gave 515 N/m).
+TEST(ComparativeLaw, StiffnessAlongPIsTable38sAt45Degrees) {
+  ComparativeParams p;
+  p.K = Eigen::Vector3d(400, 1000, 1000);
+  p.D = Eigen::Vector3d(40, 63, 63);
+  p.f_max = 1e6;
+  const Eigen::Vector3d p_W = Eigen::Vector3d(1, 1, 0).normalized();
+  const Eigen::Matrix3d R = UpdatePrincipalFrame(Eigen::MatrixXd::Identity(3, 3), p_W);
+  Eigen::Matrix3d stiffness;
+  for (int k = 0; k < 3; ++k)
+    stiffness.col(k) = -CalcComparativeForce(p, R, At(1e-3 * Eigen::Vector3d::Unit(k),
+                                                      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
+                                             Eigen::Vector3d::Zero()) / 1e-3;
+  EXPECT_NEAR(p_W.dot(stiffness * p_W), 400, 1e-9);
+  EXPECT_LT((stiffness - stiffness.transpose()).norm(), 1e-9);
+}
+
+// Tests the limit (3.14-3.16) at rest, per axis i of R: |f_R,i| <= f_lim,i = f_max |f_c,R,i| /
+// |f_c| split by the contact force and f_max / sqrt(3) otherwise, hence |f| <= f_max, for
+// random errors, frames and forces.
 TEST(ComparativeLaw, StaticForceStaysWithinItsShareOfFmax) {
   std::mt19937_64 rng(4);
   std::normal_distribution<double> n(0, 1);
@@ -49,12 +80,16 @@ TEST(ComparativeLaw, StaticForceStaysWithinItsShareOfFmax) {
                                                    Eigen::Vector3d(n(rng), n(rng), n(rng)));
     const Eigen::Vector3d e = 0.5 * Eigen::Vector3d(n(rng), n(rng), n(rng));
     const Eigen::Vector3d f_c = i % 4 == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(20 * n(rng), 20 * n(rng), 20 * n(rng));
+    p.split_by_contact = i % 2 == 1;
     ComparativeTerms terms;
     const Eigen::VectorXd f = CalcComparativeForce(p, R, At(e, Eigen::Vector3d::Zero(), f_c), Eigen::Vector3d::Zero(), &terms);
-    const Eigen::Vector3d f_lim = f_c.norm() > p.contact_force ? Eigen::Vector3d(p.f_max * f_c.cwiseAbs() / f_c.norm())
-                                                              : Eigen::Vector3d::Constant(p.f_max / std::sqrt(3.0));
+    // Per axis of R: f_c's components there, or f_max / sqrt(3) each.
+    const Eigen::Vector3d f_lim = p.split_by_contact && f_c.norm() > 0
+                                      ? Eigen::Vector3d(p.f_max * (R * f_c).cwiseAbs() / f_c.norm())
+                                      : Eigen::Vector3d::Constant(p.f_max / std::sqrt(3.0));
     EXPECT_LT((terms.f_lim - f_lim).norm(), 1e-12);
-    for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(f(k)), f_lim(k) * (1 + 1e-12)) << "trial " << i;
+    const Eigen::Vector3d f_R = R * f;
+    for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(f_R(k)), f_lim(k) * (1 + 1e-12)) << "trial " << i;
     EXPECT_LE(f.norm(), p.f_max * (1 + 1e-12));
   }
 }

@@ -57,15 +57,42 @@ TEST(PointMass2d, ForceDirectionControllersSettleBelowFmax) {
 }
 
 // Tests Simulation 1 against the thesis: contact at t = 0.47 s, the force-direction
-// controllers hold f_max = 100 N, and "vel. dir." holds f_max / cos(45 deg) (2.29-2.30).
+// controllers hold f_max = 100 N, "vel. dir." holds f_max / cos(45 deg) (2.29-2.30), and the
+// force-tracking ones, with their stiffness law on, stay below f_max (Sec. 3.1.4: "far below").
 TEST(PointMass2d, Simulation1MatchesTheThesis) {
   PointMass2dParams p = Table35();
   p.duration = 10;
   for (const std::string& label : DirectionPresetNames()) {
+    p.force_tracking = ForceTrackingPreset(label);  // the "force track" ones with tracking on
     const PointMass2dResult r = SimulatePointMass2d(p, DirectionPreset(label));
     EXPECT_NEAR(r.t_contact, 0.47, 0.005) << label;
+    if (p.force_tracking) {  // the thesis: "far below f_max = 100 N, which should be tracked"
+      EXPECT_LT(r.f_final, 99) << label;
+      EXPECT_GT(r.f_final, 50) << label;
+      continue;
+    }
     const double expected = label == "vel. dir." ? 100 * std::sqrt(2.0) : 100.0;
     EXPECT_NEAR(r.f_final, expected, 1e-2) << label << ": on " << r.times_on.size() << ", off " << r.times_off.size();
+  }
+}
+
+// Tests the CCIC's approach-speed cap on v_max (2.73): on Simulation 1's line, the impact peak
+// of |f_ext| falls as the cap falls, while the cap, lifted in quasi-steady state, still lets the
+// steady force reach f_max = 100 N (the line's spring holds exactly f_max at rest, 2.19).
+TEST(PointMass2d, CcicApproachSpeedCapLowersTheImpactOnly) {
+  double last_peak = INFINITY;
+  for (const double cap : {double(INFINITY), 0.8, 0.5, 0.3}) {
+    PointMass2dParams p = Table35();
+    p.duration = 10;
+    p.integrator = Integrator::kRk4;
+    p.v_max_dynamic = cap;
+    p.window_begin = 0;
+    p.window_end = p.duration;
+    const PointMass2dResult r = SimulatePointMass2d(p, DirectionPreset("force dir."));
+    EXPECT_LT(r.f_max, last_peak) << "cap " << cap;
+    EXPECT_NEAR(r.f_final, 100, 0.5) << "cap " << cap;
+    RecordProperty("peak_at_cap_" + std::to_string(cap), std::to_string(r.f_max));
+    last_peak = r.f_max;
   }
 }
 

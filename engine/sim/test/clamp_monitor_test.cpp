@@ -32,17 +32,36 @@ std::vector<contact::EnvironmentPart> Shapes() {
           part("box_b", {0.3, 0.1, 0.12}, {0.65, -0.1, 0.06})};
 }
 
-scene::BodyPartDatabase Database() {
-  scene::BodyPartItem head;  // thesis Table 3.3
-  head.name = "m_head";
-  head.size_min = 0.142;
-  head.size_max = 0.251;
-  head.f_max = 65;
-  head.region = "skull";
-  head.shape = contact::Shape::Sphere(0.09);
-  scene::IsoRegion skull{"skull", 130, 150e3, 4.4, "ISO/TS 15066 Table A.2"};
-  return scene::BodyPartDatabase("test", {skull}, {head});
+scene::BodyPartDatabase Database() {  // thesis Table 3.3
+  return test::OneItemDatabase("m_head", 0.142, 0.251, 65, 0.09,
+                               {"skull", 130, 150e3, 4.4, "ISO/TS 15066 Table A.2"});
 }
+
+// The full link and part meshes, and FCL's exact distance between them (no simplification).
+struct ExactMeshes {
+  std::vector<geometry::TriangleMesh> link_meshes, env_meshes;
+  std::vector<Eigen::Isometry3d> poses;
+  clamp::FclMeshBaseline exact;
+  ExactMeshes(const robot::RobotDescription& robot,
+              const std::vector<contact::EnvironmentPart>& parts)
+      : exact(Build(robot, parts), env_meshes, Names(parts), poses, 1000000) {}
+
+ private:
+  std::vector<geometry::TriangleMesh> Build(const robot::RobotDescription& robot,
+                                            const std::vector<contact::EnvironmentPart>& parts) {
+    for (const auto& link : robot.links) link_meshes.push_back(LinkCollisionMesh(link));
+    for (const auto& p : parts) {
+      env_meshes.push_back(contact::MakeShapeMesh(p.shape));
+      poses.push_back(p.X_WP);
+    }
+    return link_meshes;
+  }
+  static std::vector<std::string> Names(const std::vector<contact::EnvironmentPart>& parts) {
+    std::vector<std::string> names;
+    for (const auto& p : parts) names.push_back(p.name);
+    return names;
+  }
+};
 
 scene::Zone Cell(const std::vector<std::string>& items) {
   scene::Zone z;
@@ -76,16 +95,8 @@ TEST(ClampMonitorTest, NoFalseNegativesOnThePanda) {
   const auto parts = Shapes();
   const scene::BodyPartDatabase db = Database();
   ClampMonitor monitor(panda, parts, {Cell({"m_head"})}, db, Coarse());
-  std::vector<geometry::TriangleMesh> link_meshes, env_meshes;
-  for (const auto& link : panda.links) link_meshes.push_back(LinkCollisionMesh(link));
-  std::vector<std::string> names;
-  std::vector<Eigen::Isometry3d> poses;
-  for (const auto& p : parts) {
-    env_meshes.push_back(contact::MakeShapeMesh(p.shape));
-    names.push_back(p.name);
-    poses.push_back(p.X_WP);
-  }
-  const clamp::FclMeshBaseline exact(link_meshes, env_meshes, names, poses, 1000000);
+  const ExactMeshes meshes(panda, parts);
+  const clamp::FclMeshBaseline& exact = meshes.exact;
   const double tolerance = Coarse().tree.r_fine + Coarse().env_r_fine;
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(0, 1);
@@ -121,27 +132,68 @@ TEST(ClampMonitorTest, NoFalseNegativesOnThePanda) {
   RecordProperty("flagged_beyond_size_max", flagged_far);
 }
 
-// Tests the baseline as a monitor option: it flags exactly where its own mesh distances say
-// (2.1), links outside every zone are not checked, and the link's f_max is the zone's.
+// Tests the baseline as a monitor option against independent truth: FCL's distance on the full
+// meshes for d_min and the largest vertex-to-vertex distance for d_max (a maximum distance
+// between polytopes lies at vertices). Where both conditions (2.1), (2.2) hold with a margin
+// for the 1000-face simplification the link is flagged, with the zone's f_max; where every part
+// is beyond size_max it is not; links outside every zone are not checked.
 TEST(ClampMonitorTest, FclMeshBaselineOption) {
   const robot::RobotDescription panda = robot::LoadUrdf(test::kPandaUrdf);
   const robot::RigidModel model(panda, test::PandaDrive(0, 0));
   ClampMonitorOptions o = Coarse();
   o.distance = "fcl_mesh";
-  ClampMonitor monitor(panda, Shapes(), {Cell({"m_head"})}, Database(), o);
-  Eigen::VectorXd q(7);
-  q << 0.3, 0.6, 0, -1.8, 0, 2.4, 0.8;  // reaching down towards the table and box_a
-  monitor.Evaluate(model, q, Eigen::VectorXd::Zero(7));
-  int flagged = 0;
-  for (const LinkClampState& s : monitor.links()) {
-    if (!s.monitored) continue;
-    EXPECT_EQ(s.danger, s.d_min < 0.251) << s.d_min;
-    flagged += s.danger;
-    if (s.danger) EXPECT_EQ(s.limits.f_max, 65);
+  const auto parts = Shapes();
+  ClampMonitor monitor(panda, parts, {Cell({"m_head"})}, Database(), o);
+  const ExactMeshes meshes(panda, parts);
+  const clamp::FclMeshBaseline& exact = meshes.exact;
+  constexpr double kMargin = 0.01, kSizeMin = 0.142, kSizeMax = 0.251;  // m_head
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<Eigen::Isometry3d> X_WL;
+  std::vector<Eigen::Matrix<double, 6, 1>> V_WL;
+  int flagged = 0, must = 0, must_not = 0;
+  for (int c = 0; c < 40; ++c) {
+    Eigen::VectorXd q(7);
+    if (c == 0) {
+      q << 0.3, 0.6, 0, -1.8, 0, 2.4, 0.8;  // reaching down towards the table and box_a
+    } else {
+      for (int i = 0; i < 7; ++i) {
+        const auto& j = panda.movable_joint(i);
+        q(i) = j.q_min + (j.q_max - j.q_min) * unit(rng);
+      }
+    }
+    monitor.Evaluate(model, q, Eigen::VectorXd::Zero(7));
+    model.CalcLinkMotions(q, Eigen::VectorXd::Zero(7), &X_WL, &V_WL);
+    for (size_t l = 0; l < panda.links.size(); ++l) {
+      const LinkClampState& s = monitor.links()[l];
+      if (!s.monitored) continue;
+      bool danger = false, far = true;
+      for (size_t e = 0; e < parts.size(); ++e) {
+        const double d_min = exact.Distance(static_cast<int>(l), X_WL[l], static_cast<int>(e));
+        double d_max = 0;
+        for (const auto& a : meshes.link_meshes[l].vertices)
+          for (const auto& b : meshes.env_meshes[e].vertices)
+            d_max = std::max(d_max, (X_WL[l] * a - meshes.poses[e] * b).norm());
+        danger = danger || (d_min < kSizeMax - kMargin && d_max > kSizeMin + kMargin);
+        far = far && d_min > kSizeMax + kMargin;
+      }
+      if (danger) {
+        ++must;
+        EXPECT_TRUE(s.danger) << panda.links[l].name << ", configuration " << c;
+      }
+      if (far) {
+        ++must_not;
+        EXPECT_FALSE(s.danger) << panda.links[l].name << ", configuration " << c;
+      }
+      flagged += s.danger;
+      if (s.danger) EXPECT_EQ(s.limits.f_max, 65);
+    }
+    if (c == 0) EXPECT_EQ(monitor.f_max(), 65);
+    EXPECT_EQ(monitor.counts().total(), 0);
   }
+  EXPECT_GT(must, 10);
+  EXPECT_GT(must_not, 10);
   EXPECT_GT(flagged, 0);
-  EXPECT_EQ(monitor.f_max(), 65);
-  EXPECT_EQ(monitor.counts().total(), 0);
 }
 
 // Tests the errors: an unknown distance, a plane in the environment, a zone item unknown to

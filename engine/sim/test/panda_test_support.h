@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "robot/drive_params.h"
+#include "scene/body_parts.h"
 #include "robot/robot_description.h"
 
 namespace clampsim::sim::test {
@@ -50,6 +51,20 @@ inline robot::DriveParams PandaDrive(double K_T, double D) {
     drive.joints.push_back(p);
   }
   return drive;
+}
+
+// A database of one body-part item (a sphere of radius r as its geometry model) in one region.
+inline scene::BodyPartDatabase OneItemDatabase(const std::string& name, double size_min,
+                                               double size_max, double f_max, double r,
+                                               const scene::IsoRegion& region) {
+  scene::BodyPartItem item;
+  item.name = name;
+  item.size_min = size_min;
+  item.size_max = size_max;
+  item.f_max = f_max;
+  item.region = region.name;
+  item.shape = contact::Shape::Sphere(r);
+  return scene::BodyPartDatabase("test", {region}, {item});
 }
 
 }  // namespace clampsim::sim::test

@@ -1,0 +1,126 @@
+// Tests the clamp monitor's promise against a brute force (engine/sim/clamp_oracle.h): at seeded
+// random Panda configurations and joint velocities among the parts of
+// environments/thesis_shapes.lua, no link the monitor calls safe has a sample pair that, with each
+// sample's own velocity, passes the conditions of the early-outs switched on. Every combination of
+// the four early-out switches, with the default (conservative) per-node velocities; the thesis'
+// one velocity per link is shown to miss, so the oracle is not vacuous. `clampsim bench clamp`
+// runs the same oracle over 100,000 configurations at the default settings.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "panda_test_support.h"
+#include "robot/rigid_model.h"
+#include "sim/clamp_monitor.h"
+#include "sim/clamp_oracle.h"
+
+namespace clampsim::sim {
+namespace {
+
+// The seven parts of environments/thesis_shapes.lua.
+std::vector<contact::EnvironmentPart> ThesisShapes() {
+  auto part = [](const std::string& name, contact::Shape shape, const Eigen::Vector3d& p,
+                 double yaw = 0) {
+    contact::EnvironmentPart e;
+    e.name = name;
+    e.shape = std::move(shape);
+    e.X_WP = Eigen::Translation3d(p) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+    return e;
+  };
+  using contact::Shape;
+  return {part("table", Shape::Box(0.8, 1.4, 0.04), {0.55, 0, -0.02}),
+          part("box_a", Shape::Box(0.15, 0.15, 0.3), {0.5, 0.35, 0.15}),
+          part("box_b", Shape::Box(0.3, 0.1, 0.12), {0.65, -0.1, 0.06}, 0.4),
+          part("cylinder", Shape::Cylinder(0.06, 0.4), {0.45, -0.4, 0.2}),
+          part("sphere", Shape::Sphere(0.08), {0.75, 0.25, 0.08}),
+          part("wedge", Shape::Mesh(std::string(CLAMPSIM_SOURCE_DIR) +
+                                    "/environments/meshes/wedge.obj"),
+               {0.3, -0.25, 0}),
+          part("side_wall", Shape::Box(0.8, 0.05, 0.8), {0.5, -0.75, 0.4})};
+}
+
+scene::BodyPartDatabase Hand() {  // thesis Table 3.3
+  return test::OneItemDatabase("m_hand", 0.013, 0.117, 140, 0.04,
+                               {"hand", 140, 75e3, 0.6, "ISO/TS 15066 Table A.2"});
+}
+
+scene::Zone Cell() {
+  scene::Zone z;
+  z.name = "cell";
+  z.X_WZ = Eigen::Translation3d(0, 0, 0.5) * Eigen::Isometry3d::Identity();
+  z.size = Eigen::Vector3d(4, 4, 4);
+  z.items = {"m_hand"};
+  return z;
+}
+
+// Coarse trees (1 cm link samples) keep the brute force quick; the guarantee does not depend
+// on the sampling.
+ClampMonitorOptions Options(const clamp::EarlyOutSwitches& eo) {
+  ClampMonitorOptions o;
+  o.tree.depth = 6;
+  o.tree.r_fine = 1e-2;
+  o.tree.r_coarse = 3e-2;
+  o.env_r_fine = 1.5e-2;
+  o.env_r_coarse = 4.5e-2;
+  o.identification.early_outs = eo;
+  o.cache_dir = (std::filesystem::temp_directory_path() / "clampsim-oracle-test-cache").string();
+  return o;
+}
+
+struct Fixture {
+  robot::RobotDescription panda = robot::LoadUrdf(test::kPandaUrdf);
+  robot::RigidModel model{panda, test::PandaDrive(0, 0)};
+  std::vector<contact::EnvironmentPart> parts = ThesisShapes();
+  scene::BodyPartDatabase db = Hand();
+  ClampOracleResult Run(const ClampMonitorOptions& o, std::int64_t configurations,
+                        std::uint64_t seed = 1) {
+    ClampMonitor monitor(panda, parts, {Cell()}, db, o);
+    ClampOracleOptions oracle;
+    oracle.configurations = configurations;
+    oracle.seed = seed;
+    return RunClampOracle(&monitor, model, oracle);
+  }
+};
+
+// Tests that no combination of the early-out switches misses a clamp with per-node velocities,
+// and that the default set also rules pairs within the distance window out by velocity (the
+// oracle checks the velocity early-outs, not only the distance one).
+TEST(ClampOracleTest, NoMissesForEveryEarlyOutCombination) {
+  Fixture f;
+  for (int bits = 0; bits < 16; ++bits) {
+    clamp::EarlyOutSwitches eo;
+    eo.direction = bits & 1;
+    eo.link_normals = bits & 2;
+    eo.env_normals = bits & 4;
+    eo.distance = bits & 8;
+    // Without the distance early-out the brute force pairs every sample with the whole
+    // environment: fewer configurations.
+    const std::int64_t count = bits == 15 ? 15000 : eo.distance ? 400 : 25;
+    const ClampOracleResult r = f.Run(Options(eo), count, 10 + bits);
+    EXPECT_EQ(r.misses, 0) << "switches " << bits << ": " << r.first_miss;
+    EXPECT_EQ(r.configurations, count);
+    EXPECT_GT(r.link_checks, 0);
+    if (bits == 15) {
+      EXPECT_GT(r.near_safe, 10) << "too few safe links near the environment to test";
+      EXPECT_GT(r.flagged, 0);
+      RecordProperty("default_near_safe", static_cast<int>(r.near_safe));
+    }
+  }
+}
+
+// Tests that the thesis' one velocity per link, which the brute force's per-sample velocities
+// contradict for rotating links, misses clamps the oracle finds: the oracle has the power to
+// see a non-conservative early-out.
+TEST(ClampOracleTest, OneVelocityPerLinkMisses) {
+  Fixture f;
+  ClampMonitorOptions o = Options(clamp::EarlyOutSwitches());
+  o.identification.velocity = clamp::NodeVelocity::kLink;
+  const ClampOracleResult r = f.Run(o, 15000);
+  EXPECT_GT(r.misses, 0);
+  RecordProperty("link_velocity_misses", static_cast<int>(r.misses));
+}
+
+}  // namespace
+}  // namespace clampsim::sim
