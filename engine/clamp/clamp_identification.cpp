@@ -285,22 +285,29 @@ int ClampIdentifier::Check(Target& target, int level, int ia, int ib, double* d_
       }
     }
     const double speed = v.norm();
+    if (speed > 0) {
+      const Eigen::Vector3d u = v / speed;
+      // (2.82): p_AB . u = (c_B - c_A) . u + r_B(u) + r_A(u), the support of B - A along u;
+      // (2.83) rules out B lying wholly behind A along the motion. For points x of A, y of B
+      // with v(x) = v + w_A x (x - c_A) (- w_B x (y - c_B) for a link pair):
+      //   (y - x) . v(x) <= (y - x) . v + |w_A| hd_A |y - c_A| + |w_B| hd_B |x - c_B|,
+      // since (y - x) . (w x (x - c_A)) = w . ((x - c_A) x (y - c_A)); so the test holds for
+      // every point's velocity when the support plus that bound stays below zero.
+      if (eo.direction) {
+        const Eigen::Vector3d c_AB = b.p_WBo - a.p_WBo;
+        const double d_AB = c_AB.norm();
+        double spread = la.w_norm * hd_a * (d_AB + hd_b);
+        if (lb) spread += lb->w_norm * hd_b * (d_AB + hd_a);
+        if (options_.velocity == NodeVelocity::kLink) spread = 0;
+        if (c_AB.dot(u) + ProjectedRadius(a, u) + ProjectedRadius(b, u) + spread / speed < 0)
+          return done(kEocDirection);
+      }
+    }
     if (speed > rho) {  // the ball does not hold zero
       const Eigen::Vector3d u = v / speed;
       // The ball's directions form a cone about u of half-angle alpha.
       const double sin_alpha = rho / speed;
       const double cos_alpha = std::sqrt(std::max(0.0, 1 - sin_alpha * sin_alpha));
-      // (2.82): p_AB . u = (c_B - c_A) . u + r_B(u) + r_A(u), the support of B - A along u;
-      // (2.83) rules out B lying wholly behind A along the motion. Support functions are
-      // sublinear, so h(u') <= h(u) + |u' - u| max|B - A| holds for every u' of the cone
-      // (|u' - u| scaled to the ball: rho / speed).
-      if (eo.direction) {
-        const Eigen::Vector3d c_AB = b.p_WBo - a.p_WBo;
-        if (c_AB.dot(u) + ProjectedRadius(a, u) + ProjectedRadius(b, u) +
-                sin_alpha * (c_AB.norm() + hd_a + hd_b) <
-            0)
-          return done(kEocDirection);
-      }
       const ObbTreeNode& na = ta.tree->levels[level][ia];
       const ObbTreeNode& nb = tb.tree->levels[level][ib];
       const Eigen::Isometry3d& X_WMb = lb ? lb->motion.X_WM : tb.X_WM;

@@ -111,8 +111,9 @@ const std::vector<CartesianOption>& CartesianOptions() {
 
 std::string CartesianOptionLaws(const CartesianOption& o) {
   std::string laws;
-  for (const auto& [used, name] : {std::pair{o.impedance, "cartesian_impedance"},
-                                   std::pair{o.ccic, "ccic"}, std::pair{o.comparative, "comparative"}})
+  for (const auto& [used, name] :
+       {std::pair{o.impedance, "cartesian_impedance"}, std::pair{o.ccic, "ccic"},
+        std::pair{o.comparative, "comparative"}})
     if (used) laws += (laws.empty() ? "" : ", ") + std::string(name);
   return laws;
 }
@@ -256,7 +257,8 @@ Eigen::VectorXd SolveIk(const robot::RigidModel& model, int link, const Eigen::V
     }
     if (best_error < 1e-9) break;
     const Eigen::MatrixXd J = model.CalcJacobian(link, p_LE, q);
-    const Eigen::MatrixXd JJt = J * J.transpose() + kDamping * kDamping * Eigen::MatrixXd::Identity(6, 6);
+    const Eigen::MatrixXd JJt =
+        J * J.transpose() + kDamping * kDamping * Eigen::MatrixXd::Identity(6, 6);
     q += J.transpose() * JJt.ldlt().solve(error);
     for (int i = 0; i < q.size(); ++i) {
       const robot::JointDescription& j = d.movable_joint(i);
@@ -272,7 +274,8 @@ void CartesianController::StartTarget(int index, double t, const Eigen::Vector3d
   target_index_ = index;
   t_target_ = t;
   // (2.76): a rest configuration that reaches the target, once per target.
-  if (params_.rest_ik) q_null_ = SolveIk(model, params_.link, params_.p_LE, targets_[index].X_WE, q);
+  if (params_.rest_ik)
+    q_null_ = SolveIk(model, params_.link, params_.p_LE, targets_[index].X_WE, q);
   const Eigen::Vector3d e0 = p_WE - targets_[index].X_WE.translation();
   if (e0.norm() > 1e-9) {
     e0_W_ = e0;

@@ -48,8 +48,11 @@ struct CartesianParams {
   bool nullspace = true;       // (2.76) term
   // (2.76)'s rest configuration q_0: true, a configuration reaching the target pose, by damped
   // least-squares IK from the measured q once per target (the thesis' "taught configuration
-  // resulting in x_d"); false, the configuration at creation for every target.
-  bool rest_ik = true;
+  // resulting in x_d"); false (the default), the configuration at creation for every target.
+  // Why not the thesis' by default: a clamping target lies inside the body part, and a rest
+  // configuration reaching it drives the null space against the contact; on the braced chest of
+  // tests/lua/ccic_contact_limit.lua the steady force then rose to 5-18% above f_max.
+  bool rest_ik = false;
   double K_null = 5;           // N m / rad
   double D_null = 4.47;        // N m s / rad
   bool ideal = false;          // CCIC: the ideal law (2.69) with the Jdot qdot term, no null space

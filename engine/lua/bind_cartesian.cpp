@@ -92,7 +92,7 @@ std::unique_ptr<control::JointController> MakeCartesianController(lua_State* L, 
   if (ccic) p.Lambda_d_rot = Vec3Field(L, 3, mark("lambda_d_rot"), p.Lambda_d_rot, ctx);
   p.nullspace = OptBoolField(L, 3, mark("nullspace"), p.nullspace, ctx);
   p.K_null = OptNumberField(L, 3, mark("K_null"), p.K_null, ctx);
-  const std::string rest = OptStringField(L, 3, mark("rest"), "ik", ctx);
+  const std::string rest = OptStringField(L, 3, mark("rest"), "start", ctx);
   if (rest != "ik" && rest != "start")
     throw Error(ctx + ": field 'rest' must be \"ik\" or \"start\", got '" + rest + "'");
   p.rest_ik = rest == "ik";

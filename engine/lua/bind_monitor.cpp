@@ -33,7 +33,8 @@ int l_clamp_monitor(lua_State* L) {
       luaL_checktype(L, 2, LUA_TTABLE);
       CheckKeys(L, 2,
                 {"depth", "r_fine", "r_coarse", "importance", "location_only", "distance", "sort",
-                 "velocity", "normals", "min_speed", "d_max_memory", "early_outs", "velocity_eoc", "link_pairs", "cache",
+                 "velocity", "normals", "min_speed", "d_max_memory", "early_outs",
+                 "velocity_eoc", "link_pairs", "cache",
                  "forest_max_samples", "fcl_max_faces", "seed", "env_r_fine", "env_r_coarse"},
                 ctx);
       clamp::ObbTreeParams& p = o.tree;

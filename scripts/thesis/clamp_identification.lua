@@ -85,11 +85,14 @@ local sets = {
   { key = "9_sort_sat_vel_node", depth = 9, sort = true, distance = "sat", early_outs = {} },
   { key = "9_sort_gjk_vel_node", depth = 9, sort = true, distance = "gjk", early_outs = {} },
 }
+local all_sets = sets
 if quick then sets = { sets[5], sets[6], sets[9], sets[11], sets[12] } end
 -- --set sets=bench: the monitor's defaults (depth 9, sort, SAT, all EOCs), the same with the
 -- thesis' one velocity per link (the cost of the conservative velocities), and the baseline, as
 -- `clampsim bench clamp` runs them.
-if clampsim.param("sets", "all") == "bench" then sets = { sets[12], sets[9], sets[11] } end
+if clampsim.param("sets", "all") == "bench" then sets = { all_sets[12], all_sets[9], all_sets[11] } end
+-- --set sets=vel: the velocity sets only (ours and the thesis' mode), for a quick comparison.
+if clampsim.param("sets", "all") == "vel" then sets = { all_sets[12], all_sets[9] } end
 
 local function stats(v)
   local n, sum, sq, max = #v, 0, 0, 0

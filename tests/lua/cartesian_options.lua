@@ -32,7 +32,7 @@ local n7 = function(x) return { x, x, x, x, x, x, x } end
 local values = {
   link = "panda_link8", point = { 0, 0, 0.1 }, K = { 500, 1200, 1200 }, D = { 100, 200, 200 },
   lambda_d = { 8, 8, 8 }, K_rot = { 50, 50, 50 }, D_rot = { 10, 10, 10 },
-  lambda_d_rot = { 5, 5, 5 }, nullspace = false, K_null = 3, D_null = 2, rest = "start",
+  lambda_d_rot = { 5, 5, 5 }, nullspace = false, K_null = 3, D_null = 2, rest = "ik",
   ideal = true, f_max_clamp = 40, zone_f_max = false, f_max_free = 90, v_max = 0.3,
   contact_threshold = 8, contact_release = 2, g_u = 0.002, filter_tau = 0.02, stability = true,
   v_max_dynamic = 0.25, v_quasi_static = 0.02, split_free = true, stiff_free = true,

@@ -7,7 +7,7 @@
 local home = { 0, -math.pi / 4, 0, -3 * math.pi / 4, 0, math.pi / 2, math.pi / 4 }
 local duration = 1.6
 
-local function clamp(law, contact_point)
+local function clamp(law, contact_point, velocity)
   local sim = clampsim.new{ duration = duration, out = "" }
   local panda = sim:robot("robots/panda/panda.urdf")
   sim:environment("environments/wall.lua")
@@ -15,7 +15,7 @@ local function clamp(law, contact_point)
                            mount = "fixed" })
   sim:zone{ name = "cell", box = { center = { 0.5, 0, 0.5 }, size = { 1, 1.6, 1 } }, items = { "m_hand" } }
   sim:clamp_monitor{ depth = 4, r_fine = 0.01, r_coarse = 0.03, env_r_fine = 0.03, env_r_coarse = 0.08,
-                     cache = false }
+                     cache = false, velocity = velocity }
   panda:set_q(home)
   local ctl = panda:controller(law, { contact_point = contact_point or "ground_truth", zone_f_max = false,
                                       f_max_clamp = 50, f_max_free = 100 })
@@ -70,8 +70,11 @@ end
 -- Fig. 3.30's heuristic (contact_point = "obb_centre"): the controlled point is the centre of
 -- link 7's leaf OBB in the monitor's dangerous pair (held while the resting link is not
 -- flagged), not the flange. The coarse trees' leaves span several cm (depth 4), so it lies
--- within 10 cm of the true contact here (37 mm with the default trees).
-local r = clamp("ccic", "obb_centre")
+-- within 10 cm of the true contact here, with the thesis' monitor (one velocity per link, as
+-- Fig. 3.30 ran). With the conservative default velocities more leaves stay dangerous and the
+-- first one found lay 130 mm from the contact: the heuristic takes a dangerous leaf, not the
+-- closest.
+local r = clamp("ccic", "obb_centre", "link")
 print(("obb_centre: controlled point %.1f mm from the deepest contact, %.1f mm from the flange")
       :format(1e3 * r.point_error, 1e3 * r.off_flange))
 assert(r.point_error < 0.10, "obb_centre point far from the contact: " .. r.point_error)

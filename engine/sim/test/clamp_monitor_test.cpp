@@ -73,12 +73,7 @@ scene::Zone Cell(const std::vector<std::string>& items) {
 }
 
 ClampMonitorOptions Coarse() {
-  ClampMonitorOptions o;
-  o.tree.depth = 5;
-  o.tree.r_fine = 6e-3;
-  o.tree.r_coarse = 2e-2;
-  o.env_r_fine = 1.2e-2;
-  o.env_r_coarse = 4e-2;
+  ClampMonitorOptions o = test::CoarseTrees(5, 6e-3, 2e-2, 1.2e-2, 4e-2);
   o.link_pairs = false;
   o.identification.early_outs.direction = o.identification.early_outs.link_normals =
       o.identification.early_outs.env_normals = false;

@@ -58,12 +58,7 @@ scene::Zone Cell() {
 // Coarse trees (1 cm link samples) keep the brute force quick; the guarantee does not depend
 // on the sampling.
 ClampMonitorOptions Options(const clamp::EarlyOutSwitches& eo) {
-  ClampMonitorOptions o;
-  o.tree.depth = 6;
-  o.tree.r_fine = 1e-2;
-  o.tree.r_coarse = 3e-2;
-  o.env_r_fine = 1.5e-2;
-  o.env_r_coarse = 4.5e-2;
+  ClampMonitorOptions o = test::CoarseTrees(6, 1e-2, 3e-2, 1.5e-2, 4.5e-2);
   o.identification.early_outs = eo;
   o.cache_dir = (std::filesystem::temp_directory_path() / "clampsim-oracle-test-cache").string();
   return o;

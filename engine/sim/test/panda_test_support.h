@@ -11,6 +11,7 @@
 
 #include "robot/drive_params.h"
 #include "scene/body_parts.h"
+#include "sim/clamp_monitor.h"
 #include "robot/robot_description.h"
 
 namespace clampsim::sim::test {
@@ -65,6 +66,18 @@ inline scene::BodyPartDatabase OneItemDatabase(const std::string& name, double s
   item.region = region.name;
   item.shape = contact::Shape::Sphere(r);
   return scene::BodyPartDatabase("test", {region}, {item});
+}
+
+// Monitor options with trees coarser than the defaults (quick to build in tests).
+inline ClampMonitorOptions CoarseTrees(int depth, double r_fine, double r_coarse,
+                                       double env_r_fine, double env_r_coarse) {
+  ClampMonitorOptions o;
+  o.tree.depth = depth;
+  o.tree.r_fine = r_fine;
+  o.tree.r_coarse = r_coarse;
+  o.env_r_fine = env_r_fine;
+  o.env_r_coarse = env_r_coarse;
+  return o;
 }
 
 }  // namespace clampsim::sim::test
