@@ -380,8 +380,9 @@ TEST(ObbDistanceTest, ThesisPairsReachTheTable31Accuracy) {
   EXPECT_EQ(acc.overlap_mismatches, 0);
   EXPECT_GT(acc.colliding, 0);
   EXPECT_EQ(acc.d_min_approx.n + acc.colliding, 10000);
-  EXPECT_LE(acc.d_min_approx.e_mean, 0.02);
-  EXPECT_LE(acc.d_max_approx.e_mean, 0.065);
+  // At most the errors the thesis prints for its own implementation (Table 3.1).
+  EXPECT_LE(acc.d_min_approx.e_mean, 0.0193);
+  EXPECT_LE(acc.d_max_approx.e_mean, 0.0652);
   EXPECT_LT(acc.d_max_approx.e_mean, acc.d_max_adhoc.e_mean);
   const ObbAccuracy thesis = EvaluateObbAccuracy(MakeRandomObbPairs({}), SatAxisSystems::kThesis);
   std::printf("Algorithm 3 as published: e_mean d~min %.4f (max %.4f), d~max %.4f (max %.4f)\n",
