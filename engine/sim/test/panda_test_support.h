@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 
 #include "robot/drive_params.h"
+#include "scene/body_parts.h"
+#include "sim/clamp_monitor.h"
 #include "robot/robot_description.h"
 
 namespace clampsim::sim::test {
@@ -50,6 +52,32 @@ inline robot::DriveParams PandaDrive(double K_T, double D) {
     drive.joints.push_back(p);
   }
   return drive;
+}
+
+// A database of one body-part item (a sphere of radius r as its geometry model) in one region.
+inline scene::BodyPartDatabase OneItemDatabase(const std::string& name, double size_min,
+                                               double size_max, double f_max, double r,
+                                               const scene::IsoRegion& region) {
+  scene::BodyPartItem item;
+  item.name = name;
+  item.size_min = size_min;
+  item.size_max = size_max;
+  item.f_max = f_max;
+  item.region = region.name;
+  item.shape = contact::Shape::Sphere(r);
+  return scene::BodyPartDatabase("test", {region}, {item});
+}
+
+// Monitor options with trees coarser than the defaults (quick to build in tests).
+inline ClampMonitorOptions CoarseTrees(int depth, double r_fine, double r_coarse,
+                                       double env_r_fine, double env_r_coarse) {
+  ClampMonitorOptions o;
+  o.tree.depth = depth;
+  o.tree.r_fine = r_fine;
+  o.tree.r_coarse = r_coarse;
+  o.env_r_fine = env_r_fine;
+  o.env_r_coarse = env_r_coarse;
+  return o;
 }
 
 }  // namespace clampsim::sim::test
