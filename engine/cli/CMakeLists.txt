@@ -1,6 +1,23 @@
-add_executable(clampsim main.cpp bench.cpp bench_obb.cpp bench_obbtree.cpp regression_test.cpp
+add_executable(clampsim main.cpp bench.cpp bench_obb.cpp bench_obbtree.cpp bench_integrators.cpp regression_test.cpp
                obbtree_command.cpp suite_command.cpp)
 target_link_libraries(clampsim PRIVATE clampsim_lua clampsim_batch clampsim_geometry clampsim_clamp CLI11::CLI11
                       nlohmann_json::nlohmann_json clampsim_simbody)
 target_compile_definitions(clampsim PRIVATE CLAMPSIM_VERSION="${PROJECT_VERSION}"
                            CLAMPSIM_DATA_DIR="${PROJECT_SOURCE_DIR}")
+
+# The MuJoCo peer of the benchmarks, in its own library so that only the benchmark sees MuJoCo.
+# Found by header and library: Debian 12's mujocoConfig.cmake names /usr/include/libqhull_r/,
+# which libmujoco-dev does not pull in, and CMake rejects the imported target without it.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  add_library(clampsim_bench_mujoco STATIC bench_mujoco.cpp)
+  target_include_directories(clampsim_bench_mujoco SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(clampsim_bench_mujoco PRIVATE ${MUJOCO_LIBRARY})
+  message(STATUS "clampsim: MuJoCo found, the benchmarks compare with it")
+else()
+  add_library(clampsim_bench_mujoco STATIC bench_mujoco_none.cpp)
+  message(STATUS "clampsim: MuJoCo not found, the benchmarks run without it")
+endif()
+target_include_directories(clampsim_bench_mujoco PRIVATE ${PROJECT_SOURCE_DIR}/engine)
+target_link_libraries(clampsim PRIVATE clampsim_bench_mujoco)

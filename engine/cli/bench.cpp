@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <string>
 #include <sstream>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include <Simbody.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/bench_mujoco.h"
 #include "common/error.h"
 #include "lua/drive_params_file.h"
 #include "lua/script.h"
@@ -181,7 +184,8 @@ double RunBareSimbody(double duration, double accuracy, Eigen::VectorXd* q_final
 int BenchSim() {
   const fs::path tmp = fs::temp_directory_path() / ("clampsim-bench-" + std::to_string(::getpid()));
   const int repeats = 3;
-  std::vector<double> flexible, rigid, bare;
+  std::vector<double> flexible, rigid, bare, mujoco;
+  MujocoRun mujoco_run;
   ScriptRun flex_run, rigid_run;
   Eigen::VectorXd q_bare;
   // Interleaved repeats, median of each: spreads the noise of a shared machine evenly.
@@ -192,6 +196,8 @@ int BenchSim() {
     rigid.push_back(rigid_run.sim_time / rigid_run.wall);
     const double wall = RunBareSimbody(flex_run.sim_time, 1e-3, &q_bare);
     bare.push_back(flex_run.sim_time / wall);
+    mujoco_run = RunMujocoFree(DataPath(kUrdf), flex_run.sim_time);
+    if (mujoco_run.available) mujoco.push_back(mujoco_run.rtf);
   }
   const ScriptRun tight = RunDefault(tmp / "tight", {{"accuracy", "1e-10"}, {"max_step", "1e-4"}});
   const auto q_default = ReadQ(fs::path(flex_run.out_dir) / "log.csv");
@@ -216,6 +222,10 @@ int BenchSim() {
   std::printf("%-34s %10.2f\n", "clampsim, flexible joints", rtf_flexible);
   std::printf("%-34s %10.2f\n", "clampsim, rigid joints", rtf_rigid);
   std::printf("%-34s %10.2f\n", "bare Simbody loop, flexible", rtf_bare);
+  if (mujoco_run.available)
+    std::printf("%-34s %10.2f   (%s)\n", "MuJoCo, rigid", Median(mujoco), mujoco_run.note.c_str());
+  else
+    std::printf("MuJoCo: not run: %s\n", mujoco_run.note.c_str());
   std::printf("\nmax |q - q_tight| over the run (tight: accuracy 1e-10, steps <= 0.1 ms): %.3g rad\n", q_error);
   std::printf("max |q_final bare - q_final clampsim|: %.3g rad\n\n", bare_diff);
   std::printf("rtf_flexible: %.2f\n", rtf_flexible);
@@ -223,42 +233,205 @@ int BenchSim() {
   std::printf("rtf_bare_simbody: %.2f\n", rtf_bare);
   std::printf("overhead_vs_bare: %.3f\n", rtf_bare / rtf_flexible);
   std::printf("q_error_vs_tight_rad: %.3g\n", q_error);
+  if (mujoco_run.available) {
+    std::printf("rtf_mujoco_sim: %.2f\n", Median(mujoco));
+    std::printf("ratio_vs_mujoco_sim: %.3f\n", rtf_flexible / Median(mujoco));
+  }
   return 0;
 }
 
 }  // namespace
 
-// Real-time factor of the flexible Panda pressing a spring-mounted hand into the wall, next to
-// the same run with no wall and no hand.
+namespace {
+
+// A log.csv by column.
+struct Log {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  int Column(const std::string& name) const {
+    for (size_t c = 0; c < names.size(); ++c)
+      if (names[c] == name) return static_cast<int>(c);
+    throw Error("bench: log has no column '" + name + "'");
+  }
+};
+
+Log ReadLog(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw Error("bench: cannot read '" + path.string() + "'");
+  Log log;
+  std::string line, cell;
+  std::getline(in, line);
+  for (std::stringstream header(line); std::getline(header, cell, ',');) log.names.push_back(cell);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    for (std::stringstream r(line); std::getline(r, cell, ',');) row.push_back(std::stod(cell));
+    log.rows.push_back(row);
+  }
+  return log;
+}
+
+// A run's errors against the tight reference of the same scene: the relative error of the
+// peak and of the steady (mean over the last 0.5 s) contact force, and max |q - q_ref| over the
+// logged rows both runs share.
+struct Accuracy {
+  double peak = 0, steady = 0, peak_ref = 0, steady_ref = 0;
+  double peak_err_pct = 0, steady_err_pct = 0, q_err = 0;
+};
+
+Accuracy Compare(const Log& run, const Log& ref, const std::string& force) {
+  auto figures = [&](const Log& log, double* peak, double* steady) {
+    const int f = log.Column(force);
+    const double t_end = log.rows.empty() ? 0 : log.rows.back()[0];
+    double sum = 0;
+    int n = 0;
+    for (const auto& row : log.rows) {
+      *peak = std::max(*peak, row[f]);
+      if (row[0] >= t_end - 0.5) sum += row[f], ++n;
+    }
+    *steady = n > 0 ? sum / n : 0;
+  };
+  Accuracy a;
+  figures(run, &a.peak, &a.steady);
+  figures(ref, &a.peak_ref, &a.steady_ref);
+  a.peak_err_pct = a.peak_ref > 0 ? 100 * std::abs(a.peak - a.peak_ref) / a.peak_ref : 0;
+  // A released contact has no steady force: its error is then taken relative to the peak.
+  const double scale = a.steady_ref > 0.01 * a.peak_ref ? a.steady_ref : a.peak_ref;
+  a.steady_err_pct = scale > 0 ? 100 * std::abs(a.steady - a.steady_ref) / scale : 0;
+  std::vector<int> q, q_ref;
+  for (size_t c = 0; c < run.names.size(); ++c)
+    if (run.names[c].rfind("q.", 0) == 0) {
+      q.push_back(static_cast<int>(c));
+      q_ref.push_back(ref.Column(run.names[c]));
+    }
+  for (size_t k = 0; k < std::min(run.rows.size(), ref.rows.size()); ++k)
+    for (size_t i = 0; i < q.size(); ++i)
+      a.q_err = std::max(a.q_err, std::abs(run.rows[k][q[i]] - ref.rows[k][q_ref[i]]));
+  return a;
+}
+
+// The tight reference: the same scene and integrator at accuracy 1e-8 with steps of at most
+// 10 us.
+const std::map<std::string, std::string> kTight = {{"accuracy", "1e-8"}, {"max_step", "1e-5"}};
+
+// One case of the contact benchmarks: a script, its settings, where its run's log and
+// summary land under the output folder, and the force it is judged by.
+struct ContactCase {
+  std::string key, label, script;
+  std::map<std::string, std::string> sets;
+  std::string run_dir;  // "" or the sub-folder of the script's run
+  std::string force;    // log column, N
+};
+
+struct CaseResult {
+  std::vector<double> rtf;
+  Accuracy accuracy;
+  int64_t steps = 0, steps_ref = 0;
+};
+
+// Runs the case once into `out`; returns its RTF (simulated s per wall s of the run's loop).
+double RunCase(const ContactCase& c, const fs::path& out,
+               const std::map<std::string, std::string>& extra, int64_t* steps) {
+  lua::ScriptOptions options;
+  options.path = DataPath(c.script);
+  options.out_dir = out.string();
+  options.sets = c.sets;
+  for (const auto& [k, v] : extra) options.sets[k] = v;
+  lua::RunScript(options);
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(out / c.run_dir / "summary.json"));
+  if (steps) *steps = s["integrator"]["steps"].get<int64_t>();
+  return s["t_end"].get<double>() / s["wall_time_s"].get<double>();
+}
+
+void RunCases(const std::vector<ContactCase>& cases, const fs::path& tmp, int repeats,
+              std::vector<CaseResult>* results) {
+  results->assign(cases.size(), CaseResult{});
+  // Interleaved repeats, median of each: spreads the noise of a shared machine evenly.
+  for (int r = 0; r < repeats; ++r)
+    for (size_t i = 0; i < cases.size(); ++i)
+      (*results)[i].rtf.push_back(RunCase(cases[i], tmp / cases[i].key, {}, &(*results)[i].steps));
+  for (size_t i = 0; i < cases.size(); ++i) {
+    if (cases[i].force.empty()) continue;
+    RunCase(cases[i], tmp / (cases[i].key + "_ref"), kTight, &(*results)[i].steps_ref);
+    (*results)[i].accuracy =
+        Compare(ReadLog(tmp / cases[i].key / cases[i].run_dir / "log.csv"),
+                ReadLog(tmp / (cases[i].key + "_ref") / cases[i].run_dir / "log.csv"),
+                cases[i].force);
+  }
+}
+
+void PrintCases(const std::vector<ContactCase>& cases, const std::vector<CaseResult>& results) {
+  std::printf("%-44s %7s %8s %8s %9s %9s %10s %8s\n", "case", "RTF", "peak N", "err %",
+              "steady N", "err %", "max dq rad", "steps");
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const Accuracy& a = results[i].accuracy;
+    if (cases[i].force.empty()) {
+      std::printf("%-44s %7.2f %8s %8s %9s %9s %10s %8lld\n", cases[i].label.c_str(),
+                  Median(results[i].rtf), "-", "-", "-", "-", "-",
+                  static_cast<long long>(results[i].steps));
+      continue;
+    }
+    std::printf("%-44s %7.2f %8.2f %8.3f %9.2f %9.3f %10.2e %8lld\n", cases[i].label.c_str(),
+                Median(results[i].rtf), a.peak, a.peak_err_pct, a.steady, a.steady_err_pct,
+                a.q_err, static_cast<long long>(results[i].steps));
+    std::printf("%-44s %7s %8.2f %8s %9.2f %9s %10s %8lld\n", "  tight reference", "", a.peak_ref,
+                "", a.steady_ref, "", "", static_cast<long long>(results[i].steps_ref));
+  }
+}
+
+void PrintCaseKeys(const std::vector<ContactCase>& cases, const std::vector<CaseResult>& results) {
+  for (size_t i = 0; i < cases.size(); ++i) {
+    std::printf("rtf_%s: %.2f\n", cases[i].key.c_str(), Median(results[i].rtf));
+    if (cases[i].force.empty()) continue;
+    std::printf("peak_err_pct_%s: %.3f\n", cases[i].key.c_str(), results[i].accuracy.peak_err_pct);
+    std::printf("steady_err_pct_%s: %.3f\n", cases[i].key.c_str(), results[i].accuracy.steady_err_pct);
+    std::printf("q_err_rad_%s: %.3g\n", cases[i].key.c_str(), results[i].accuracy.q_err);
+  }
+}
+
+}  // namespace
+
+// Real-time factor of contact-rich runs with their errors against a tight reference: the
+// flexible Panda pressing a spring-mounted hand into the wall, an abdominal box into the wall,
+// the chest-clamping scene (CCIC), and the hand run's motion with no wall and no hand.
 int BenchContact() {
   const fs::path tmp = fs::temp_directory_path() / ("clampsim-bench-contact-" + std::to_string(::getpid()));
-  std::vector<double> with_contact, without;
-  double peak = 0;
-  for (int r = 0; r < 3; ++r) {
-    lua::ScriptOptions options;
-    options.path = DataPath("scripts/hand_wall_press.lua");
-    options.out_dir = (tmp / "contact").string();
-    lua::RunScript(options);
-    nlohmann::json s = nlohmann::json::parse(std::ifstream(tmp / "contact" / "summary.json"));
-    with_contact.push_back(s["t_end"].get<double>() / s["wall_time_s"].get<double>());
-    peak = s["results"]["peak_hand_force_N"].get<double>();
-    options.out_dir = (tmp / "free").string();
-    options.sets = {{"contact", "false"}};
-    lua::RunScript(options);
-    s = nlohmann::json::parse(std::ifstream(tmp / "free" / "summary.json"));
-    without.push_back(s["t_end"].get<double>() / s["wall_time_s"].get<double>());
-  }
+  const std::vector<ContactCase> cases = {
+      {"contact", "hand pressed into the wall", "scripts/hand_wall_press.lua", {}, "",
+       "contact.hand.force"},
+      {"abdomen", "abdominal box pressed into the wall", "scripts/abdomen_wall_press.lua", {}, "",
+       "contact.abdomen.force"},
+      {"chest", "chest clamping, CCIC, 3 s", "scripts/thesis/chest_clamp.lua",
+       {{"only", "ccic"}, {"duration", "3"}}, "ccic", "contact.chest.force"},
+      {"free", "hand run's motion, no wall and no hand", "scripts/hand_wall_press.lua",
+       {{"contact", "false"}}, "", ""},
+  };
+  std::vector<CaseResult> results;
+  RunCases(cases, tmp, 3, &results);
   fs::remove_all(tmp);
-  const double rtf_contact = Median(with_contact), rtf_free = Median(without);
-  std::printf("benchmark contact: scripts/hand_wall_press.lua, 3 s simulated, flexible Panda,\n");
-  std::printf("joint impedance at 1 kHz, median of 3 interleaved runs\n\n");
-  std::printf("%-40s %10s\n", "variant", "RTF");
-  std::printf("%-40s %10.2f\n", "hand pressed into the wall (contact)", rtf_contact);
-  std::printf("%-40s %10.2f\n", "same motion, no wall and no hand", rtf_free);
-  std::printf("\npeak force on the hand: %.1f N\n\n", peak);
-  std::printf("rtf_contact: %.2f\n", rtf_contact);
-  std::printf("rtf_free: %.2f\n", rtf_free);
-  std::printf("contact_slowdown: %.2f\n", rtf_free / rtf_contact);
+  std::vector<double> mujoco;
+  MujocoRun mujoco_run;
+  for (int r = 0; r < 3; ++r) {
+    mujoco_run = RunMujocoHandWall(DataPath(kUrdf));
+    if (mujoco_run.available) mujoco.push_back(mujoco_run.rtf);
+  }
+  std::printf("benchmark contact: flexible Panda, 1 kHz control, RungeKuttaMerson at the scripts'\n");
+  std::printf("accuracy; RTF: median of 3 interleaved runs; errors against a tight reference of the\n");
+  std::printf("same scene (accuracy 1e-8, steps <= 10 us): peak and steady (last 0.5 s) contact\n");
+  std::printf("force, max |q - q_ref| over the logged steps\n\n");
+  PrintCases(cases, results);
+  if (mujoco_run.available)
+    std::printf("%-44s %7.2f %8.2f   (%s; its own contact model, no reference)\n",
+                "MuJoCo: hand pressed into the wall", Median(mujoco), mujoco_run.peak_force,
+                mujoco_run.note.c_str());
+  else
+    std::printf("MuJoCo: not run: %s\n", mujoco_run.note.c_str());
+  std::printf("\n");
+  PrintCaseKeys(cases, results);
+  std::printf("contact_slowdown: %.2f\n", Median(results[3].rtf) / Median(results[0].rtf));
+  if (mujoco_run.available) {
+    std::printf("rtf_mujoco_contact: %.2f\n", Median(mujoco));
+    std::printf("ratio_vs_mujoco_contact: %.3f\n", Median(results[0].rtf) / Median(mujoco));
+  }
   return 0;
 }
 
@@ -336,32 +509,33 @@ int BenchClamp() {
 
 // Real-time factor of the full pipeline of Sec. 2.2.7 on the hand-clamping scene of
 // scripts/thesis/hand_clamp.lua (flexible Panda, contact, clamp monitor every step at the default
-// tree resolution, CCIC with the momentum observer), next to the same run without the monitor.
-// The RTF of each run excludes building or loading the OBB trees (done before sim:run()).
+// tree resolution, CCIC with the momentum observer), next to the same run without the monitor,
+// each with its errors against a tight reference. The RTF of each run excludes building or
+// loading the OBB trees (done before sim:run()).
 int BenchPipeline() {
   const fs::path tmp = fs::temp_directory_path() / ("clampsim-bench-pipeline-" + std::to_string(::getpid()));
-  std::vector<double> with_monitor, without;
-  for (int r = 0; r < 3; ++r) {
-    for (const bool monitor : {true, false}) {
-      lua::ScriptOptions options;
-      options.path = DataPath("scripts/thesis/hand_clamp.lua");
-      options.out_dir = (tmp / (monitor ? "monitor" : "off")).string();
-      options.sets = {{"only", "clamping_ccic"}, {"duration", "3"}, {"monitor", monitor ? "true" : "false"}};
-      lua::RunScript(options);
-      const nlohmann::json s = nlohmann::json::parse(std::ifstream(fs::path(options.out_dir) / "summary.json"));
-      (monitor ? with_monitor : without).push_back(s["results"]["hand_clamp.clamping.ccic.rtf"].get<double>());
-    }
-  }
+  const std::map<std::string, std::string> sets = {{"only", "clamping_ccic"}, {"duration", "3"}};
+  auto with = [&](const char* monitor) {
+    auto s = sets;
+    s["monitor"] = monitor;
+    return s;
+  };
+  const std::vector<ContactCase> cases = {
+      {"pipeline", "full pipeline (clamp monitor every step)", "scripts/thesis/hand_clamp.lua",
+       with("true"), "clamping_ccic", "contact.hand.force"},
+      {"monitor_off", "same run, monitor off", "scripts/thesis/hand_clamp.lua", with("false"),
+       "clamping_ccic", "contact.hand.force"},
+  };
+  std::vector<CaseResult> results;
+  RunCases(cases, tmp, 3, &results);
   fs::remove_all(tmp);
-  const double rtf_pipeline = Median(with_monitor), rtf_off = Median(without);
   std::printf("benchmark pipeline: scripts/thesis/hand_clamp.lua, clamping scene, CCIC, 3 s simulated,\n");
-  std::printf("flexible Panda, wall and hand contact, observer, 1 kHz; median of 3 interleaved runs\n\n");
-  std::printf("%-48s %10s\n", "variant", "RTF");
-  std::printf("%-48s %10.2f\n", "full pipeline (clamp monitor every step)", rtf_pipeline);
-  std::printf("%-48s %10.2f\n", "same run, monitor off", rtf_off);
-  std::printf("\nrtf_pipeline: %.2f\n", rtf_pipeline);
-  std::printf("rtf_monitor_off: %.2f\n", rtf_off);
-  std::printf("monitor_slowdown: %.2f\n", rtf_off / rtf_pipeline);
+  std::printf("flexible Panda, wall and hand contact, observer, 1 kHz; median of 3 interleaved runs;\n");
+  std::printf("errors against a tight reference (accuracy 1e-8, steps <= 10 us)\n\n");
+  PrintCases(cases, results);
+  std::printf("\n");
+  PrintCaseKeys(cases, results);
+  std::printf("monitor_slowdown: %.2f\n", Median(results[1].rtf) / Median(results[0].rtf));
   return 0;
 }
 
@@ -397,6 +571,10 @@ const Benchmark kBenchmarks[] = {
      "real-time factor of the full pipeline (flexible Panda, contact, clamp monitor\n"
      "        every step, CCIC, observer) on the hand-clamping scene, next to monitor off",
      BenchPipeline},
+    {"integrators",
+     "RTF and errors of RungeKuttaMerson, SemiExplicitEuler2 and fixed-step Euler on\n"
+     "        the flange pressing the wall in a bare loop, against a tight reference",
+     RunIntegratorBenchmark},
     {"render",
      "ms per 800x600 snapshot (OSMesa, anti-aliased, PNG) of the Panda, wall and hand",
      BenchRender},

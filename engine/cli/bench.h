@@ -13,4 +13,7 @@ int RunObbBenchmark();
 // `clampsim bench obbtree` (bench_obbtree.cpp): OBB-tree build from scratch and cache load.
 int RunObbTreeBenchmark();
 
+// `clampsim bench integrators` (bench_integrators.cpp): integrator choices for stiff contact.
+int RunIntegratorBenchmark();
+
 }  // namespace clampsim::cli

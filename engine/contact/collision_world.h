@@ -9,6 +9,12 @@
 // the depth-weighted mean of the point normals, and the area estimate is the area of the
 // convex hull of the points in the contact plane (0 when fewer than three points span it). So
 // the force of a pair does not depend on how many points ODE happens to report.
+//
+// Geoms added with the same compound id act as one body: their points against a geom of the
+// other group form one patch, as if they were one mesh (a robot link's capsules touching a wall
+// where two of them meet give one force, not two). ODE 0.16 as Debian builds it (no libccd) has
+// no cylinder-cylinder or capsule-cylinder collider: for those pairs the cylinder or capsule
+// collides as a fine triangle mesh of itself instead.
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,15 +55,20 @@ class CollisionWorld {
   CollisionWorld(const CollisionWorld&) = delete;
   CollisionWorld& operator=(const CollisionWorld&) = delete;
 
-  // Adds a geom to a group at pose X_WG; returns its id. Throws clampsim::Error naming the
-  // shape for non-positive sizes, and the file for a missing, unreadable or empty mesh.
-  int Add(const Shape& shape, int group, const Eigen::Isometry3d& X_WG);
+  // Adds a geom to a group at pose X_WG; returns its id. compound >= 0 joins it to the
+  // compound of that id (see above; ids are the caller's, unique per body). Throws
+  // clampsim::Error naming the shape for non-positive sizes, and the file for a missing,
+  // unreadable or empty mesh.
+  int Add(const Shape& shape, int group, const Eigen::Isometry3d& X_WG, int compound = -1);
   void SetPose(int geom, const Eigen::Isometry3d& X_WG);  // planes cannot move
   int num_geoms() const;
   int group(int geom) const;
 
-  // All touching pairs between two groups (a pair may be excluded by the filter).
+  // All touching pairs between two groups (a pair may be excluded by the filter), in the order
+  // of (geom_a, geom_b); geom_a of a compound's patch is its geom with the deepest point.
   std::vector<ContactPatch> Collide(int group_a, int group_b) const;
+  // The same, appended to *out; allocates nothing once its buffers have grown to the scene.
+  void Collide(int group_a, int group_b, std::vector<ContactPatch>* out) const;
   // Excludes a pair of geoms from Collide (e.g. adjacent robot links).
   void ExcludePair(int geom_a, int geom_b);
 

@@ -1,5 +1,8 @@
 #include "contact/contact_model.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <Simbody.h>
 
 #include "common/error.h"
@@ -26,6 +29,20 @@ Shape ToShape(const robot::CollisionShapeDescription& d) {
 Eigen::Vector3d ToEigen(const SimTK::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 SimTK::Vec3 ToVec3(const Eigen::Vector3d& v) { return SimTK::Vec3(v.x(), v.y(), v.z()); }
 
+// A primitive of a collision mesh as an ODE shape and its pose in the mesh's frame G.
+std::pair<Shape, Eigen::Isometry3d> ToShape(const robot::CollisionPrimitive& p) {
+  Eigen::Isometry3d X_GP = Eigen::Isometry3d::Identity();
+  X_GP.translation() = (p.p0_G + p.p1_G) / 2;
+  const Eigen::Vector3d axis = p.p1_G - p.p0_G;
+  const double length = axis.norm();
+  if (length > 0)  // ODE's capsules and cylinders lie along their frame's z axis
+    X_GP.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / length)
+                        .toRotationMatrix();
+  if (p.kind == robot::CollisionPrimitive::Kind::kCylinder)
+    return {Shape::Cylinder(p.radius, length), X_GP};
+  return {length > 0 ? Shape::Capsule(p.radius, length) : Shape::Sphere(p.radius), X_GP};
+}
+
 }  // namespace
 
 struct ContactModel::Impl {
@@ -43,71 +60,109 @@ struct ContactModel::Impl {
     Material material;
   };
   std::vector<Geom> geoms;
+  std::vector<Material> combined;  // Combine(a, b) for geoms a, b at [a * geoms.size() + b]
 
+  // One touching pair at a state; names stay in `geoms` so that no evaluation copies strings.
   struct Evaluated {
-    PairReport report;
-    double elastic_energy;
+    int geom_a, geom_b;
+    ContactPatch patch;
+    double normal_force;
+    Eigen::Vector3d f_C_W;
     SimTK::MobilizedBodyIndex body_a, body_b;
     SimTK::Vec3 p_A, p_B;  // contact point in each body's frame
   };
+  // Scratch of Evaluate, grown once to the scene's size: the force path does not allocate.
+  mutable std::vector<ContactPatch> patches;
+  mutable std::vector<Evaluated> evaluated;
 
   void Add(const Shape& shape, int group, const std::string& name,
-           SimTK::MobilizedBodyIndex body, const SimTK::Transform& X_BG, const Material& m) {
+           SimTK::MobilizedBodyIndex body, const SimTK::Transform& X_BG, const Material& m,
+           int compound = -1) {
     const bool moving = body != SimTK::GroundIndex;
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     if (!moving) X = robot::internal::ToIsometry(X_BG);
-    const int id = world.Add(shape, group, X);
+    const int id = world.Add(shape, group, X, compound);
     geoms.resize(id + 1);
     geoms[id] = {name, body, X_BG, moving, m};
   }
 
-  // (q, u) => patches => forces, for every checked pair of groups.
-  std::vector<Evaluated> Evaluate(const SimTK::State& s) const {
+  void Finish() {
+    const size_t n = geoms.size();
+    combined.resize(n * n);
+    for (size_t a = 0; a < n; ++a)
+      for (size_t b = 0; b < n; ++b) combined[a * n + b] = Combine(geoms[a].material, geoms[b].material);
+  }
+
+  // (q, u) => patches => forces, for every checked pair of groups; the result lives in
+  // `evaluated` until the next call.
+  const std::vector<Evaluated>& Evaluate(const SimTK::State& s) const {
+    // A body's geoms are added one after another: read its pose (a cache access) once.
+    SimTK::MobilizedBodyIndex last;
+    const SimTK::Transform* X_WB = nullptr;
     for (size_t id = 0; id < geoms.size(); ++id) {
       const Geom& g = geoms[id];
       if (!g.moving) continue;
-      world.SetPose(static_cast<int>(id), robot::internal::ToIsometry(
-          matter->getMobilizedBody(g.body).getBodyTransform(s) * g.X_BG));
+      if (!X_WB || g.body != last) {
+        X_WB = &matter->getMobilizedBody(g.body).getBodyTransform(s);
+        last = g.body;
+      }
+      world.SetPose(static_cast<int>(id), robot::internal::ToIsometry(*X_WB * g.X_BG));
     }
-    std::vector<Evaluated> out;
+    patches.clear();
     for (const auto& [group_a, group_b] : {std::pair{kRobotGroup, kEnvironmentGroup},
                                            std::pair{kRobotGroup, kBodyPartGroup},
                                            std::pair{kBodyPartGroup, kEnvironmentGroup}}) {
-      for (const ContactPatch& patch : world.Collide(group_a, group_b)) {
-        const Geom& a = geoms[patch.geom_a];
-        const Geom& b = geoms[patch.geom_b];
-        if (!a.moving && !b.moving) continue;  // e.g. a fixed body part on the wall
-        const Material m = Combine(a.material, b.material);
-        const SimTK::MobilizedBody& body_a = matter->getMobilizedBody(a.body);
-        const SimTK::MobilizedBody& body_b = matter->getMobilizedBody(b.body);
-        const SimTK::Vec3 p_W = ToVec3(patch.p_WC);
-        Evaluated e;
-        e.body_a = a.body;
-        e.body_b = b.body;
-        e.p_A = body_a.findStationAtGroundPoint(s, p_W);
-        e.p_B = body_b.findStationAtGroundPoint(s, p_W);
-        // Relative velocity of a's material point against b's at the contact point.
-        const Eigen::Vector3d v = ToEigen(body_a.findStationVelocityInGround(s, e.p_A) -
-                                          body_b.findStationVelocityInGround(s, e.p_B));
-        const double depth_rate = -v.dot(patch.n_W);
-        const double f_n = CalcNormalForce(m, patch.depth, depth_rate);
-        const Eigen::Vector3d v_t = v - v.dot(patch.n_W) * patch.n_W;
-        const Eigen::Vector3d f_t = CalcFrictionForce(m.friction, f_n, v_t, options.v_slip);
-        e.elastic_energy = m.stiffness * std::pow(patch.depth, m.exponent + 1) / (m.exponent + 1);
-        PairReport& r = e.report;
-        r.link = a.name;
-        r.part = b.name;
-        r.p_WC = patch.p_WC;
-        r.n_W = patch.n_W;
-        r.depth = patch.depth;
-        r.normal_force = f_n;
-        r.f_C_W = f_n * patch.n_W + f_t;
-        r.area = patch.area;
-        r.pressure = patch.area > 0 ? f_n / patch.area : 0.0;
-        out.push_back(e);
-      }
+      world.Collide(group_a, group_b, &patches);
     }
-    return out;
+    evaluated.clear();
+    for (const ContactPatch& patch : patches) {
+      const Geom& a = geoms[patch.geom_a];
+      const Geom& b = geoms[patch.geom_b];
+      if (!a.moving && !b.moving) continue;  // e.g. a fixed body part on the wall
+      const Material& m = combined[patch.geom_a * geoms.size() + patch.geom_b];
+      const SimTK::MobilizedBody& body_a = matter->getMobilizedBody(a.body);
+      const SimTK::MobilizedBody& body_b = matter->getMobilizedBody(b.body);
+      const SimTK::Vec3 p_W = ToVec3(patch.p_WC);
+      Evaluated e;
+      e.geom_a = patch.geom_a;
+      e.geom_b = patch.geom_b;
+      e.patch = patch;
+      e.body_a = a.body;
+      e.body_b = b.body;
+      e.p_A = body_a.findStationAtGroundPoint(s, p_W);
+      e.p_B = body_b.findStationAtGroundPoint(s, p_W);
+      // Relative velocity of a's material point against b's at the contact point.
+      const Eigen::Vector3d v = ToEigen(body_a.findStationVelocityInGround(s, e.p_A) -
+                                        body_b.findStationVelocityInGround(s, e.p_B));
+      const double depth_rate = -v.dot(patch.n_W);
+      const double f_n = CalcNormalForce(m, patch.depth, depth_rate);
+      const Eigen::Vector3d v_t = v - v.dot(patch.n_W) * patch.n_W;
+      const Eigen::Vector3d f_t = CalcFrictionForce(m.friction, f_n, v_t, options.v_slip);
+      e.normal_force = f_n;
+      e.f_C_W = f_n * patch.n_W + f_t;
+      evaluated.push_back(e);
+    }
+    return evaluated;
+  }
+
+  PairReport Report(const Evaluated& e) const {
+    PairReport r;
+    r.link = geoms[e.geom_a].name;
+    r.part = geoms[e.geom_b].name;
+    r.p_WC = e.patch.p_WC;
+    r.n_W = e.patch.n_W;
+    r.depth = e.patch.depth;
+    r.normal_force = e.normal_force;
+    r.f_C_W = e.f_C_W;
+    r.area = e.patch.area;
+    r.pressure = e.patch.area > 0 ? e.normal_force / e.patch.area : 0.0;
+    return r;
+  }
+
+  // k d^(n+1) / (n+1) of a pair.
+  double ElasticEnergy(const Evaluated& e) const {
+    const Material& m = combined[e.geom_a * geoms.size() + e.geom_b];
+    return m.stiffness * std::pow(e.patch.depth, m.exponent + 1) / (m.exponent + 1);
   }
 };
 
@@ -121,7 +176,7 @@ class ContactForceElement final : public SimTK::Force::Custom::Implementation {
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
     for (const auto& e : model_->Evaluate(s)) {
-      const SimTK::Vec3 f_W = ToVec3(e.report.f_C_W);
+      const SimTK::Vec3 f_W = ToVec3(e.f_C_W);
       model_->matter->getMobilizedBody(e.body_a).applyForceToBodyPoint(s, e.p_A, f_W,
                                                                        body_forces);
       if (e.body_b != SimTK::GroundIndex) {
@@ -135,7 +190,7 @@ class ContactForceElement final : public SimTK::Force::Custom::Implementation {
   // meaningful while touching (the dissipative and friction parts store none).
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
     double pe = 0;
-    for (const auto& e : model_->Evaluate(s)) pe += e.elastic_energy;
+    for (const auto& e : model_->Evaluate(s)) pe += model_->ElasticEnergy(e);
     return pe;
   }
 
@@ -160,12 +215,24 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
   options.robot_material.Validate("robot contact material");
   if (!(options.v_slip > 0)) throw Error("contact: v_slip must be > 0 m/s");
   const robot::RobotDescription& d = robot.description();
+  int next_compound = 0;
   for (size_t l = 0; l < d.links.size(); ++l) {
     const robot::internal::LinkFrame& frame =
         robot::internal::GetLinkFrame(robot, static_cast<int>(l));
     for (const auto& c : d.links[l].collisions) {
-      im.Add(ToShape(c), kRobotGroup, d.links[l].name, frame.body,
-             frame.X_BL * robot::internal::ToTransform(c.X_LG), options.robot_material);
+      const SimTK::Transform X_BG = frame.X_BL * robot::internal::ToTransform(c.X_LG);
+      if (c.primitives.empty()) {
+        im.Add(ToShape(c), kRobotGroup, d.links[l].name, frame.body, X_BG, options.robot_material);
+        continue;
+      }
+      // The mesh's primitives collide analytically, as one compound: one patch per partner,
+      // as the mesh itself gave.
+      for (const robot::CollisionPrimitive& p : c.primitives) {
+        const auto [shape, X_GP] = ToShape(p);
+        im.Add(shape, kRobotGroup, d.links[l].name, frame.body,
+               X_BG * robot::internal::ToTransform(X_GP), options.robot_material, next_compound);
+      }
+      ++next_compound;
     }
   }
   std::vector<std::string> names;
@@ -199,6 +266,7 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
     if (matched == 0)
       throw Error("contact: excluded pair ('" + first + "', '" + second + "') names no bodies");
   }
+  im.Finish();
   SimTK::Force::Custom(*forces, new ContactForceElement(impl_));
 }
 
@@ -206,7 +274,7 @@ ContactModel::~ContactModel() = default;
 
 std::vector<PairReport> ContactModel::CalcContacts(const SimTK::State& state) const {
   std::vector<PairReport> out;
-  for (const auto& e : impl_->Evaluate(state)) out.push_back(e.report);
+  for (const auto& e : impl_->Evaluate(state)) out.push_back(impl_->Report(e));
   return out;
 }
 

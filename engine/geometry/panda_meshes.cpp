@@ -1,6 +1,8 @@
 #include "geometry/panda_meshes.h"
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <filesystem>
 #include <system_error>
 
@@ -108,6 +110,38 @@ TriangleMesh MakePandaLinkMesh(int link) {
   return mesh;
 }
 
+std::string PandaPrimitivesFileName(int link) {
+  RequireLink(link);
+  return "panda_link" + std::to_string(link) + ".primitives";
+}
+
+namespace {
+
+void WritePrimitives(int link, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << "# Collision primitives of " << PandaMeshFileName(link)
+        << " (link frame, metres), written by `clampsim make-meshes`\n"
+        << "# capsule|cylinder x0 y0 z0 x1 y1 z1 radius\n";
+    char line[256];
+    for (const PandaShape& s : PandaShapes()) {
+      if (s.link != link) continue;
+      // %.9g keeps the table's decimals exactly as written.
+      std::snprintf(line, sizeof(line), "%s %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n",
+                    s.kind == Kind::kCapsule ? "capsule" : "cylinder", s.p0.x(), s.p0.y(),
+                    s.p0.z(), s.p1.x(), s.p1.y(), s.p1.z(), s.radius);
+      out << line;
+    }
+    if (!out) throw Error("cannot write collision primitives file '" + tmp + "'");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+}
+
+}  // namespace
+
 std::vector<std::string> WritePandaMeshes(const std::string& out_dir) {
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
@@ -124,6 +158,7 @@ std::vector<std::string> WritePandaMeshes(const std::string& out_dir) {
       throw Error("generated mesh '" + path + "' is not a set of closed outward shells: " +
                   Describe(written));
     }
+    WritePrimitives(link, (std::filesystem::path(out_dir) / PandaPrimitivesFileName(link)).string());
     paths.push_back(path);
   }
   return paths;

@@ -44,11 +44,15 @@ const std::vector<PandaShape>& PandaShapes();
 // do not depend on the last bits of the trigonometry. Throws clampsim::Error for a bad index.
 TriangleMesh MakePandaLinkMesh(int link);
 
-// File name of a link's mesh, "panda_link<N>.stl".
+// File name of a link's mesh, "panda_link<N>.stl", and of its collision primitives sidecar,
+// "panda_link<N>.primitives" (robot_description.h reads it): every capsule as itself, every
+// rounded cylinder as the flat cylinder around it (its rim stands out by 0.41 edge_radius at
+// most), so contact can use ODE's analytic colliders on the same shapes.
 std::string PandaMeshFileName(int link);
+std::string PandaPrimitivesFileName(int link);
 
-// Writes panda_link0.stl ... panda_link7.stl (binary STL) into out_dir, creating it if needed,
-// and returns their paths in link order. Each file is read back and checked; throws
+// Writes panda_link0.stl ... panda_link7.stl (binary STL) and their .primitives sidecars into
+// out_dir, creating it if needed, and returns the mesh paths in link order. Each file is read back and checked; throws
 // clampsim::Error if a file cannot be written or does not read back as closed outward shells.
 std::vector<std::string> WritePandaMeshes(const std::string& out_dir);
 

@@ -10,7 +10,10 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <cmath>
+
 #include "common/error.h"
+#include "common/format.h"
 
 namespace clampsim::robot {
 namespace {
@@ -68,6 +71,60 @@ void AddGeometry(const std::string& urdf_path, const urdf::Link& link,
 }
 
 }  // namespace
+
+std::string CollisionPrimitivesPath(const std::string& mesh_path) {
+  return fs::path(mesh_path).replace_extension(".primitives").string();
+}
+
+std::vector<CollisionPrimitive> ReadCollisionPrimitives(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error("collision primitives file '" + path + "' not found or not readable");
+  std::vector<CollisionPrimitive> out;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string where = "collision primitives file '" + path + "', line " +
+                              std::to_string(number);
+    line = line.substr(0, line.find('#'));
+    std::istringstream tokens(line);
+    std::string kind;
+    if (!(tokens >> kind)) continue;  // blank or comment
+    CollisionPrimitive p;
+    if (kind == "capsule") {
+      p.kind = CollisionPrimitive::Kind::kCapsule;
+    } else if (kind == "cylinder") {
+      p.kind = CollisionPrimitive::Kind::kCylinder;
+    } else {
+      throw Error(where + ": unknown primitive '" + kind + "' (capsule, cylinder)");
+    }
+    double v[7];
+    for (int i = 0; i < 7; ++i) {
+      std::string token;
+      if (!(tokens >> token)) {
+        throw Error(where + ": '" + kind + "' needs 7 numbers (x0 y0 z0 x1 y1 z1 radius), got " +
+                    std::to_string(i));
+      }
+      size_t used = 0;
+      try {
+        v[i] = std::stod(token, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != token.size() || !std::isfinite(v[i]))
+        throw Error(where + ": '" + token + "' is not a finite number");
+    }
+    std::string extra;
+    if (tokens >> extra) throw Error(where + ": unexpected '" + extra + "' after the radius");
+    p.p0_G << v[0], v[1], v[2];
+    p.p1_G << v[3], v[4], v[5];
+    p.radius = v[6];
+    if (!(p.radius > 0)) throw Error(where + ": radius = " + FormatExact(p.radius) + " must be > 0");
+    if (p.kind == CollisionPrimitive::Kind::kCylinder && !((p.p1_G - p.p0_G).norm() > 0))
+      throw Error(where + ": a cylinder needs two distinct end points");
+    out.push_back(p);
+  }
+  if (out.empty()) throw Error("collision primitives file '" + path + "' names no primitive");
+  return out;
+}
 
 int RobotDescription::FindLink(const std::string& link_name) const {
   for (size_t i = 0; i < links.size(); ++i)
@@ -150,6 +207,8 @@ RobotDescription LoadUrdf(const std::string& path) {
           const auto& mesh = static_cast<const urdf::Mesh&>(*c->geometry);
           shape.kind = CollisionShapeDescription::Kind::kMesh;
           shape.mesh_path = ResolveMesh(path, link->name, mesh.filename);
+          if (fs::exists(CollisionPrimitivesPath(shape.mesh_path)))
+            shape.primitives = ReadCollisionPrimitives(CollisionPrimitivesPath(shape.mesh_path));
           break;
         }
         case urdf::Geometry::BOX: {

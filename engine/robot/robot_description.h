@@ -11,6 +11,16 @@ namespace clampsim::robot {
 
 enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
 
+// A primitive standing in for a collision mesh in contact (see CollisionShapeDescription): a
+// capsule around the segment p0-p1 (reaching `radius` past both ends; p0 = p1 is a sphere), or
+// a cylinder with flat faces at p0 and p1. Points in the mesh's own frame G, metres.
+struct CollisionPrimitive {
+  enum class Kind { kCapsule, kCylinder };
+  Kind kind = Kind::kCapsule;
+  Eigen::Vector3d p0_G = Eigen::Vector3d::Zero(), p1_G = Eigen::Vector3d::Zero();
+  double radius = 0;
+};
+
 // One collision shape of a link, from URDF <collision>: a mesh or a primitive.
 struct CollisionShapeDescription {
   enum class Kind { kMesh, kBox, kSphere, kCylinder };
@@ -18,6 +28,11 @@ struct CollisionShapeDescription {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box: sides; sphere: (r); cylinder: (r, length)
   std::string mesh_path;                            // kMesh: absolute path
   Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();  // shape pose in the link frame
+  // kMesh only: the primitives the mesh was built from, when a sidecar file `<mesh stem>.primitives`
+  // lies next to the mesh (ReadCollisionPrimitives). Contact then collides these analytically
+  // instead of the triangles; rendering, OBB trees and surface points keep the mesh. Empty: the
+  // mesh itself collides (a real, scanned or CAD mesh).
+  std::vector<CollisionPrimitive> primitives;
 };
 
 struct LinkDescription {
@@ -57,6 +72,13 @@ struct RobotDescription {
   int GetLinkIndex(const std::string& name, const std::string& context) const;
   const JointDescription& movable_joint(int i) const { return joints[movable_joints[i]]; }
 };
+
+// Reads a primitives sidecar: one primitive per line, `capsule x0 y0 z0 x1 y1 z1 r` or
+// `cylinder x0 y0 z0 x1 y1 z1 r` (metres, the mesh's frame), `#` starts a comment. Throws
+// clampsim::Error naming the file, the line and the value for anything else.
+std::vector<CollisionPrimitive> ReadCollisionPrimitives(const std::string& path);
+// The sidecar path of a mesh: its path with the extension replaced by ".primitives".
+std::string CollisionPrimitivesPath(const std::string& mesh_path);
 
 // Reads a URDF file through urdfdom. Throws clampsim::Error naming the file (and, when urdfdom
 // says it, the reason) for a missing or malformed file, a missing mesh, or a joint type or

@@ -13,7 +13,7 @@
 -- The thesis: with inertia shaping the contact point slides along the chest and frees it; with
 -- the comparative law the chest stays clamped until it is pushed away.
 --   clampsim run scripts/thesis/chest_clamp.lua [--set duration=6] [--set coarse=true]
---     [--set target_y=-0.12]
+--     [--set target_y=-0.12] [--set only=ccic]
 -- summary.json: chest_clamp.<law>.{t_flag, t_contact, t_freed, freed, peak_force_N,
 -- steady_force_N, stab_active_s, chest_dy_m, flange_dy_m} (t_* in s, -1 for never; freed 1/0:
 -- the chest carried no force over the last 0.5 s after contact; steady: mean force over the last
@@ -21,6 +21,7 @@
 -- controlled point and the chest's position.
 local duration = clampsim.param("duration", 6)
 local coarse = clampsim.param("coarse", false)
+local only = clampsim.param("only", "")  -- "ccic" or "comparative": that law alone
 local target_y = clampsim.param("target_y", -0.12)  -- m, the flange target's y (chest edge: -0.08)
 local mount_z = 0.75
 local base_x = -0.15
@@ -53,7 +54,7 @@ local function run(law)
   if law == "ccic" then options.stability = true end
   local ctl = panda:controller(law, options)
   ctl:targets{ { xyz = p0, duration = 0.2 }, { xyz = { 0.50, target_y, p0[3] } } }
-  sim:log{ "t", "x_flange", "contact.chest.force", "ctl.f_max", "ctl.clamping", "ctl.contact",
+  sim:log{ "t", "q", "x_flange", "contact.chest.force", "ctl.f_max", "ctl.clamping", "ctl.contact",
            "ctl.stab_active", "ctl.f_c_norm", "ctl.f_c", "ctl.p", "ctl.x", "danger.link7", every = 0.002 }
   local chest_rest = chest:position()
   local r = { t_flag = -1, t_contact = -1, t_freed = -1, peak_force_N = 0, stab_active_s = 0 }
@@ -95,11 +96,13 @@ local function run(law)
 end
 
 for _, law in ipairs{ "ccic", "comparative" } do
+  if only ~= "" and only ~= law then goto continue end
   local r, link = run(law)
   for k, v in pairs(r) do summary:record("chest_clamp." .. law .. "." .. k, v) end
   print(("%-11s flag %.3f s, contact %.3f s, %s, peak %.1f N, last 0.5 s %.1f N, stability controller "
          .. "active %.3f s, chest moved (%.3f, %.3f) m, flange y %.3f m, last touched by %s")
         :format(law, r.t_flag, r.t_contact, r.freed == 1 and ("freed at %.3f s"):format(r.t_freed) or "not freed",
                 r.peak_force_N, r.steady_force_N, r.stab_active_s, r.chest_dx_m, r.chest_dy_m, r.flange_dy_m, link))
+  ::continue::
 end
 summary:run()

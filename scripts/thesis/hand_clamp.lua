@@ -66,7 +66,7 @@ local function run(scene_name, law)
   local p0 = panda:fk("panda_link8").xyz
   local goal = { 0.70, p0[2], p0[3] }
   ctl:targets{ { xyz = p0, duration = t_start }, { xyz = goal } }
-  local signals = { "t", "x_flange", "contact.hand.force", "ctl.f_max", "ctl.clamping", "ctl.contact",
+  local signals = { "t", "q", "x_flange", "contact.hand.force", "ctl.f_max", "ctl.clamping", "ctl.contact",
                     "ctl.f_c_norm", "ctl.x", every = 0.002 }
   if monitor_on then
     signals[#signals + 1] = "danger.link7"

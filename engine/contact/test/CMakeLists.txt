@@ -1,1 +1,1 @@
-clampsim_add_test(contact_test SOURCES contact_test.cpp LIBS clampsim_contact clampsim_geometry)
+clampsim_add_test(contact_test SOURCES contact_test.cpp LIBS clampsim_contact clampsim_geometry clampsim_robot)

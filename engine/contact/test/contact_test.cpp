@@ -11,6 +11,7 @@
 #include "contact/collision_world.h"
 #include "contact/contact_law.h"
 #include "geometry/mesh.h"
+#include "robot/robot_description.h"
 
 namespace clampsim::contact {
 namespace {
@@ -182,6 +183,141 @@ TEST(CollisionWorldTest, ExcludedPairsAreSkipped) {
   const std::vector<ContactPatch> patches = world.Collide(0, 1);
   ASSERT_EQ(patches.size(), 1u);
   EXPECT_EQ(patches[0].geom_a, s2);
+}
+
+Eigen::Isometry3d AtRotated(double x, double y, double z, double angle, const Eigen::Vector3d& axis) {
+  Eigen::Isometry3d X = At(x, y, z);
+  X.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+  return X;
+}
+
+// Tests that a capsule on a box's top face, flat and tilted, gives the geometric depth of its
+// lowest point, the face normal and the law's force k d, through ODE's analytic collider.
+TEST(PrimitiveCollisionTest, CapsuleOnBoxMatchesClosedForm) {
+  const double r = 0.03, length = 0.2, k = 2e5;
+  Material m;
+  m.stiffness = k;
+  for (const double tilt : {0.0, 0.3}) {
+    for (const double depth : {1e-4, 2e-3, 1e-2}) {
+      CollisionWorld world;
+      world.Add(Shape::Box(1, 1, 0.2), 1, At(0, 0, -0.1));  // top face at z = 0
+      // Tilted about y, the lower end's cap carries the lowest point, length/2 sin(tilt) lower.
+      const double z = r + length / 2 * std::sin(tilt) - depth;
+      world.Add(Shape::Capsule(r, length), 0,
+                AtRotated(0.1, 0.05, z, std::acos(-1.0) / 2 - tilt, Eigen::Vector3d::UnitY()));
+      const std::vector<ContactPatch> patches = world.Collide(0, 1);
+      ASSERT_EQ(patches.size(), 1u) << "tilt " << tilt << " depth " << depth;
+      EXPECT_NEAR(patches[0].depth, depth, 1e-12);
+      EXPECT_TRUE(patches[0].n_W.isApprox(Eigen::Vector3d::UnitZ(), 1e-9)) << patches[0].n_W;
+      EXPECT_NEAR(CalcNormalForce(m, patches[0].depth, 0), k * depth, 1e-9 * k * depth);
+    }
+  }
+}
+
+// Tests that a sphere over a box's edge has the depth r - |c - e| of its centre's distance to
+// the edge, along the direction from the edge to the centre.
+TEST(PrimitiveCollisionTest, SphereOnBoxEdgeMatchesClosedForm) {
+  const double r = 0.05;
+  CollisionWorld world;
+  world.Add(Shape::Box(0.4, 0.4, 0.4), 1, At(0, 0, -0.2));  // edge along y at x = 0.2, z = 0
+  const int sphere = world.Add(Shape::Sphere(r), 0, Eigen::Isometry3d::Identity());
+  for (const double angle : {0.2, 0.7, 1.2}) {  // from the top face towards the side face
+    const double distance = r - 4e-3;
+    const Eigen::Vector3d dir(std::sin(angle), 0, std::cos(angle));
+    world.SetPose(sphere, At(0.2 + distance * dir.x(), 0.03, distance * dir.z()));
+    const std::vector<ContactPatch> patches = world.Collide(0, 1);
+    ASSERT_EQ(patches.size(), 1u);
+    EXPECT_NEAR(patches[0].depth, r - distance, 1e-12) << angle;
+    EXPECT_TRUE(patches[0].n_W.isApprox(dir, 1e-9)) << patches[0].n_W << " vs " << dir;
+  }
+}
+
+// Tests that two capsules of one compound touching a plane where they meet give one patch at
+// the common depth (the force of one body, as a mesh of both gave), and two patches apart.
+TEST(PrimitiveCollisionTest, CompoundIsOnePatch) {
+  const double r = 0.04, length = 0.2, depth = 3e-3;
+  for (const int compound : {-1, 7}) {
+    CollisionWorld world;
+    world.Add(Shape::Plane(), 1, Eigen::Isometry3d::Identity());
+    // A V standing on its tip: both lower caps centred at (0, 0, r - depth).
+    for (const double angle : {0.5, -0.5}) {
+      const Eigen::Vector3d axis(std::sin(angle), 0, std::cos(angle));
+      const Eigen::Vector3d centre = Eigen::Vector3d(0, 0, r - depth) + axis * length / 2;
+      Eigen::Isometry3d X = AtRotated(centre.x(), centre.y(), centre.z(), angle,
+                                      Eigen::Vector3d::UnitY());
+      world.Add(Shape::Capsule(r, length), 0, X, compound);
+    }
+    const std::vector<ContactPatch> patches = world.Collide(0, 1);
+    ASSERT_EQ(patches.size(), compound < 0 ? 2u : 1u);
+    for (const ContactPatch& p : patches) EXPECT_NEAR(p.depth, depth, 1e-12);
+  }
+}
+
+// Tests the pairs ODE has no analytic collider for here (cylinder-cylinder, capsule-cylinder):
+// side by side, parallel, their depth is r1 + r2 - distance to within the 48-sided mesh's chord
+// error, and the normal points between the axes.
+TEST(PrimitiveCollisionTest, CylinderPairsCollideThroughTheirMesh) {
+  const double r1 = 0.05, r2 = 0.04, depth = 3e-3;
+  const double chord = r1 * (1 - std::cos(std::acos(-1.0) / 48)) + r2 * (1 - std::cos(std::acos(-1.0) / 48));
+  for (const Shape& first : {Shape::Cylinder(r1, 0.2), Shape::Capsule(r1, 0.2)}) {
+    CollisionWorld world;
+    world.Add(Shape::Cylinder(r2, 0.3), 1, At(0, 0, 0));
+    world.Add(first, 0, At(r1 + r2 - depth, 0, 0.01));
+    const std::vector<ContactPatch> patches = world.Collide(0, 1);
+    ASSERT_EQ(patches.size(), 1u);
+    EXPECT_NEAR(patches[0].depth, depth, chord + 1e-9);
+    EXPECT_GT(patches[0].n_W.x(), 0.99) << patches[0].n_W;
+  }
+}
+
+// Tests how the Panda's link 7 collides as its primitives (robots/panda/meshes/panda_link7.primitives,
+// one compound) against its 24-sided mesh, pressed into a box: face on, the flange face is
+// flat in both and the depths agree; side on, the mesh's facets lie inside the true cylinder by
+// at most its sag r (1 - cos(pi / 24)), so the mesh reports up to that much less depth (and
+// k times that less force) than the primitive, which is the shape the mesh was made from.
+TEST(PrimitiveCollisionTest, PandaLinkPrimitivesAgainstItsMesh) {
+  const std::string mesh = std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/meshes/panda_link7.stl";
+  const std::vector<robot::CollisionPrimitive> primitives =
+      robot::ReadCollisionPrimitives(robot::CollisionPrimitivesPath(mesh));
+  const double depth = 2e-3, pi = std::acos(-1.0);
+  const double sag = 0.05 * (1 - std::cos(pi / 24));
+  // Face on: link z pointing down, the flange face (z = 0.107) 2 mm into the top face at z = 0.
+  // Side on: link z along world y, turned about it by a generic angle; the body (r = 0.05)
+  // 2 mm deep.
+  Eigen::Isometry3d face = AtRotated(0, 0, 0.107 - depth, pi, Eigen::Vector3d::UnitX());
+  Eigen::Isometry3d side = AtRotated(0, 0, 0.05 - depth, -pi / 2, Eigen::Vector3d::UnitX());
+  side.linear() = side.linear() * Eigen::AngleAxisd(0.13, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (const bool side_on : {false, true}) {
+    const Eigen::Isometry3d X_WL = side_on ? side : face;
+    CollisionWorld as_mesh, as_primitives;
+    as_mesh.Add(Shape::Box(1, 1, 0.2), 1, At(0, 0, -0.1));
+    as_primitives.Add(Shape::Box(1, 1, 0.2), 1, At(0, 0, -0.1));
+    as_mesh.Add(Shape::Mesh(mesh), 0, X_WL);
+    for (const robot::CollisionPrimitive& p : primitives) {
+      Eigen::Isometry3d X_LP = At(0, 0, 0);
+      X_LP.translation() = (p.p0_G + p.p1_G) / 2;
+      const Eigen::Vector3d axis = (p.p1_G - p.p0_G).normalized();
+      X_LP.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+      const double length = (p.p1_G - p.p0_G).norm();
+      as_primitives.Add(p.kind == robot::CollisionPrimitive::Kind::kCylinder
+                            ? Shape::Cylinder(p.radius, length)
+                            : Shape::Capsule(p.radius, length),
+                        0, X_WL * X_LP, 0);
+    }
+    const std::vector<ContactPatch> m = as_mesh.Collide(0, 1), q = as_primitives.Collide(0, 1);
+    ASSERT_EQ(m.size(), 1u);
+    ASSERT_EQ(q.size(), 1u);
+    EXPECT_NEAR(q[0].depth, depth, 1e-9) << (side_on ? "side" : "face");
+    if (side_on) {
+      EXPECT_GE(m[0].depth, depth - sag - 1e-6);
+      EXPECT_LE(m[0].depth, depth + 1e-6);
+    } else {
+      EXPECT_NEAR(m[0].depth, depth, 1e-6);
+    }
+    EXPECT_TRUE(q[0].n_W.isApprox(Eigen::Vector3d::UnitZ(), 1e-6)) << q[0].n_W;
+    std::printf("link 7 %s on: depth primitives %.4f mm, mesh %.4f mm (force ratio mesh/primitive %.3f)\n",
+                side_on ? "side" : "face", 1e3 * q[0].depth, 1e3 * m[0].depth, m[0].depth / q[0].depth);
+  }
 }
 
 // Tests that missing and empty meshes and bad sizes are errors naming them.

@@ -412,6 +412,11 @@ TEST(PandaMeshTest, CommittedMeshesMatchGenerator) {
     const std::vector<char> committed = ReadBytes(kMeshDir + "/" + PandaMeshFileName(link));
     EXPECT_FALSE(committed.empty()) << "link " << link;
     EXPECT_TRUE(ReadBytes(paths[link]) == committed) << "link " << link << " differs";
+    const std::string sidecar = PandaPrimitivesFileName(link);
+    const std::vector<char> committed_primitives = ReadBytes(kMeshDir + "/" + sidecar);
+    EXPECT_FALSE(committed_primitives.empty()) << sidecar;
+    EXPECT_TRUE(ReadBytes(dir.File("nested/meshes/" + sidecar)) == committed_primitives)
+        << sidecar << " differs";
   }
 }
 

@@ -153,6 +153,69 @@ TEST(RobotDescriptionTest, PandaFlangeFrameCheck) {
   }
 }
 
+// Tests that each Panda link mesh comes with its primitives sidecar, read back as the shapes the
+// mesh generator built it from (the table of engine/geometry/panda_meshes.cpp: a capsule, or the
+// flat cylinder around a rounded one), and that a mesh without a sidecar keeps none.
+TEST(RobotDescriptionTest, PandaMeshesCarryTheirPrimitives) {
+  const RobotDescription panda =
+      LoadUrdf(std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/panda.urdf");
+  int capsules = 0, cylinders = 0;
+  for (const LinkDescription& link : panda.links) {
+    for (const CollisionShapeDescription& c : link.collisions) {
+      ASSERT_EQ(c.kind, CollisionShapeDescription::Kind::kMesh);
+      EXPECT_FALSE(c.primitives.empty()) << link.name;
+      for (const CollisionPrimitive& p : c.primitives) {
+        (p.kind == CollisionPrimitive::Kind::kCapsule ? capsules : cylinders)++;
+        EXPECT_GT(p.radius, 0.02) << link.name;
+        EXPECT_LT(p.radius, 0.1) << link.name;
+      }
+    }
+  }
+  EXPECT_EQ(capsules, 15);   // the table's capsules
+  EXPECT_EQ(cylinders, 3);   // the base drum and link 7's body and flange disc
+  // link7's flange disc ends at the flange face, 0.107 m along z.
+  const auto& flange = panda.links[panda.FindLink("panda_link7")].collisions.at(0).primitives.at(1);
+  EXPECT_EQ(flange.kind, CollisionPrimitive::Kind::kCylinder);
+  EXPECT_TRUE(flange.p1_G.isApprox(Eigen::Vector3d(0, 0, 0.107), 1e-12)) << flange.p1_G;
+  EXPECT_DOUBLE_EQ(flange.radius, 0.035);
+
+  const fs::path dir = fs::temp_directory_path() / "clampsim_plain_mesh";
+  fs::create_directories(dir);
+  fs::copy_file(std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/meshes/panda_link7.stl",
+                dir / "tool.stl", fs::copy_options::overwrite_existing);
+  fs::remove(dir / "tool.primitives");
+  const std::string urdf = (dir / "tool.urdf").string();
+  std::ofstream(urdf) << R"(<robot name="t"><link name="a"><collision><geometry>
+    <mesh filename="tool.stl"/></geometry></collision></link></robot>)";
+  const RobotDescription plain = LoadUrdf(urdf);
+  ASSERT_EQ(plain.links.at(0).collisions.size(), 1u);
+  EXPECT_TRUE(plain.links[0].collisions[0].primitives.empty());
+}
+
+// Tests that a bad primitives sidecar is an error naming the file, the line and the value.
+TEST(RobotDescriptionTest, BadPrimitivesAreNamed) {
+  const fs::path path = fs::temp_directory_path() / "clampsim_bad.primitives";
+  auto message = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    try {
+      ReadCollisionPrimitives(path.string());
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string where = "collision primitives file '" + path.string() + "', line 2: ";
+  EXPECT_EQ(message("# ok\ncapsule 0 0 0 0 0 1 -0.1\n"), where + "radius = -0.10000000000000001 must be > 0");
+  EXPECT_EQ(message("# ok\ncone 0 0 0 0 0 1 0.1\n"), where + "unknown primitive 'cone' (capsule, cylinder)");
+  EXPECT_EQ(message("#\ncapsule 0 0 0 0 nan 1 0.1\n"), where + "'nan' is not a finite number");
+  EXPECT_EQ(message("#\ncylinder 0 0 0 0 0 0 0.1\n"), where + "a cylinder needs two distinct end points");
+  EXPECT_EQ(message("#\ncapsule 0 0 0 0 0 1\n"),
+            where + "'capsule' needs 7 numbers (x0 y0 z0 x1 y1 z1 radius), got 6");
+  EXPECT_EQ(message("# nothing\n"),
+            "collision primitives file '" + path.string() + "' names no primitive");
+  EXPECT_EQ(CollisionPrimitivesPath("/a/b/link.stl"), "/a/b/link.primitives");
+}
+
 // Tests M-bar = M + (I + K_T)^-1 B (2.14) and Lambda = (J Mbar^-1 J^T)^-1 (2.68) on the Panda.
 TEST(RobotDescriptionTest, MbarAndLambdaFollowTheirDefinitions) {
   const RobotDescription panda =
