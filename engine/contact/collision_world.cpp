@@ -306,21 +306,28 @@ void CollisionWorld::Collide(int group_a, int group_b, std::vector<ContactPatch>
       ++end;
     ContactPatch patch;
     patch.num_points = static_cast<int>(end - begin);
-    Eigen::Vector3d normal_sum = Eigen::Vector3d::Zero();
+    Eigen::Vector3d normal_sum = Eigen::Vector3d::Zero(), point_sum = Eigen::Vector3d::Zero();
+    double weight_sum = 0;
     im.positions.clear();
     for (size_t i = begin; i < end; ++i) {
       const dContactGeom& p = im.raw[i].c;
       const Eigen::Vector3d pos(p.pos[0], p.pos[1], p.pos[2]);
       const Eigen::Vector3d nrm(p.normal[0], p.normal[1], p.normal[2]);
       im.positions.push_back(pos);
-      normal_sum += std::max(p.depth, 1e-12) * nrm;
+      const double w = std::max(p.depth, 1e-12);
+      normal_sum += w * nrm;
+      point_sum += w * pos;
+      weight_sum += w;
       if (p.depth > patch.depth || i == begin) {
         patch.depth = p.depth;
-        patch.p_WC = pos;
         patch.geom_a = im.raw[i].geom_a;
         patch.geom_b = im.raw[i].geom_b;
       }
     }
+    // The depth-weighted centroid: a point entering or leaving the patch does so at zero depth,
+    // so the point (and the force's moment) moves continuously, where the deepest point would
+    // jump from one end of a line contact to the other as it tilts through level.
+    patch.p_WC = point_sum / weight_sum;
     // ODE's normal points into o1 (moving o1 along it separates the pair): from b into a.
     patch.n_W = normal_sum.norm() > 0 ? normal_sum.normalized() : Eigen::Vector3d::UnitZ();
     patch.area = HullArea(im.positions, patch.n_W, &im.hull_points, &im.hull);

@@ -5,8 +5,8 @@
 // come from the contact law.
 //
 // One patch per touching geom pair, however many points ODE reports (a flat box face on a
-// plane gives four, a mesh dozens): the depth and point are the deepest point's, the normal is
-// the depth-weighted mean of the point normals, and the area estimate is the area of the
+// plane gives four, a mesh dozens): the depth is the deepest point's, the point and the normal
+// are the depth-weighted means of the points and their normals, and the area estimate is the area of the
 // convex hull of the points in the contact plane (0 when fewer than three points span it). So
 // the force of a pair does not depend on how many points ODE happens to report.
 //
@@ -41,7 +41,7 @@ struct Shape {
 
 struct ContactPatch {
   int geom_a = -1, geom_b = -1;   // a from the first group, b from the second
-  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();   // deepest point, in W
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();   // depth-weighted centroid of the points, W
   Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();   // unit normal pointing from b into a
   double depth = 0;               // m, > 0 when touching
   int num_points = 0;             // ODE points combined into this patch

@@ -46,7 +46,7 @@ struct BodyPartGeometry {
 // body part touching the environment), `part` the second (an environment or body part).
 struct PairReport {
   std::string link, part;
-  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  // contact point (deepest), W
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  // contact point (patch centroid), W
   Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  // unit normal from the part into the link
   double depth = 0;                                // m
   Eigen::Vector3d f_C_W = Eigen::Vector3d::Zero(); // force on the link at C, W (normal + friction)
