@@ -86,7 +86,10 @@ void Control(const mjModel* m, mjData* d, const std::vector<Target>& targets) {
     const int qa = m->jnt_qposadr[i], va = m->jnt_dofadr[i];
     const double mii = d->qM[m->dof_Madr[va]];
     const double D = 2 * std::sqrt(K[i] * mii);
-    d->qfrc_applied[va] = K[i] * (q_d - d->qpos[qa]) + D * (qd_d - d->qvel[va]) + d->qfrc_bias[va];
+    // Clamped to the Panda URDF's effort limits, as the bare Simbody loop clamps to tau_max.
+    static const double tau_max[kDofs] = {87, 87, 87, 87, 12, 12, 12};
+    d->qfrc_applied[va] = std::clamp(
+        K[i] * (q_d - d->qpos[qa]) + D * (qd_d - d->qvel[va]) + d->qfrc_bias[va], -tau_max[i], tau_max[i]);
   }
 }
 
