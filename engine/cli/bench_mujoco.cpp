@@ -22,6 +22,13 @@ namespace {
 namespace fs = std::filesystem;
 constexpr int kDofs = 7;
 
+// MuJoCo's warnings (e.g. an unstable step) go into the run's note instead of a
+// MUJOCO_LOG.TXT in the working directory.
+std::string g_warnings;
+void CollectWarning(const char* message) {
+  if (g_warnings.size() < 500) g_warnings += std::string(g_warnings.empty() ? "" : "; ") + message;
+}
+
 std::string ReadText(const fs::path& path) {
   std::ifstream in(path);
   std::stringstream s;
@@ -99,6 +106,8 @@ MujocoRun Run(const std::string& mjcf, const fs::path& tmp, const std::vector<Ta
               double duration, const char* hand_geom) {
   MujocoRun run;
   std::string error;
+  g_warnings.clear();
+  mju_user_warning = CollectWarning;
   mjModel* m = Compile(mjcf, tmp, &error);
   if (!m) {
     run.note = error;
@@ -138,6 +147,7 @@ MujocoRun Run(const std::string& mjcf, const fs::path& tmp, const std::vector<Ta
   run.rtf = duration / wall_s;
   run.available = true;
   run.note = "MuJoCo " + std::to_string(mj_version()) + ", URDF through MuJoCo's reader, rigid joints, RK4, 1 ms";
+  if (!g_warnings.empty()) run.note += "; MuJoCo warned: " + g_warnings;
   mj_deleteData(d);
   mj_deleteModel(m);
   return run;
