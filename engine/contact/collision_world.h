@@ -5,10 +5,16 @@
 // come from the contact law.
 //
 // One patch per touching geom pair, however many points ODE reports (a flat box face on a
-// plane gives four, a mesh dozens): the depth and point are the deepest point's, the normal is
-// the depth-weighted mean of the point normals, and the area estimate is the area of the
+// plane gives four, a mesh dozens): the depth is the deepest point's, the point and the normal
+// are the depth-weighted means of the points and their normals, and the area estimate is the area of the
 // convex hull of the points in the contact plane (0 when fewer than three points span it). So
 // the force of a pair does not depend on how many points ODE happens to report.
+//
+// Geoms added with the same compound id act as one body: their points against a geom of the
+// other group form one patch, as if they were one mesh (a robot link's capsules touching a wall
+// where two of them meet give one force, not two). ODE 0.16 as Debian builds it (no libccd) has
+// no cylinder-cylinder or capsule-cylinder collider: for those pairs the cylinder or capsule
+// collides as a fine triangle mesh of itself instead.
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,7 +41,7 @@ struct Shape {
 
 struct ContactPatch {
   int geom_a = -1, geom_b = -1;   // a from the first group, b from the second
-  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();   // deepest point, in W
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();   // depth-weighted centroid of the points, W
   Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();   // unit normal pointing from b into a
   double depth = 0;               // m, > 0 when touching
   int num_points = 0;             // ODE points combined into this patch
@@ -49,15 +55,20 @@ class CollisionWorld {
   CollisionWorld(const CollisionWorld&) = delete;
   CollisionWorld& operator=(const CollisionWorld&) = delete;
 
-  // Adds a geom to a group at pose X_WG; returns its id. Throws clampsim::Error naming the
-  // shape for non-positive sizes, and the file for a missing, unreadable or empty mesh.
-  int Add(const Shape& shape, int group, const Eigen::Isometry3d& X_WG);
+  // Adds a geom to a group at pose X_WG; returns its id. compound >= 0 joins it to the
+  // compound of that id (see above; ids are the caller's, unique per body). Throws
+  // clampsim::Error naming the shape for non-positive sizes, and the file for a missing,
+  // unreadable or empty mesh.
+  int Add(const Shape& shape, int group, const Eigen::Isometry3d& X_WG, int compound = -1);
   void SetPose(int geom, const Eigen::Isometry3d& X_WG);  // planes cannot move
   int num_geoms() const;
   int group(int geom) const;
 
-  // All touching pairs between two groups (a pair may be excluded by the filter).
+  // All touching pairs between two groups (a pair may be excluded by the filter), in the order
+  // of (geom_a, geom_b); geom_a of a compound's patch is its geom with the deepest point.
   std::vector<ContactPatch> Collide(int group_a, int group_b) const;
+  // The same, appended to *out; allocates nothing once its buffers have grown to the scene.
+  void Collide(int group_a, int group_b, std::vector<ContactPatch>* out) const;
   // Excludes a pair of geoms from Collide (e.g. adjacent robot links).
   void ExcludePair(int geom_a, int geom_b);
 
