@@ -6,7 +6,9 @@
 #include <fstream>
 #include <regex>
 #include <set>
+#include <sstream>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 
 namespace clampsim::batch {
@@ -109,11 +111,7 @@ void WriteResults(const std::string& dir, const std::string& stem, const Results
   j["rows"] = nlohmann::ordered_json::array();
   for (const ResultRow& row : rows) j["rows"].push_back(RowToJson(row));
   const fs::path json_path = fs::path(dir) / (stem + ".json");
-  {
-    std::ofstream out(json_path);
-    if (!out) throw Error("cannot write '" + json_path.string() + "'");
-    out << j.dump(2) << "\n";
-  }
+  WriteFileAtomically(json_path.string(), j.dump(2) + "\n", "batch results");
   std::set<std::string> parameters, results;
   for (const ResultRow& row : rows) {
     for (const auto& [name, value] : row.parameters) parameters.insert(name);
@@ -127,8 +125,7 @@ void WriteResults(const std::string& dir, const std::string& stem, const Results
   for (const char* c : {"iso.pass", "iso.contacts", "iso.peak_force_N", "iso.max_ratio"})
     header_cells.push_back(c);
   const fs::path csv_path = fs::path(dir) / (stem + ".csv");
-  std::ofstream csv(csv_path);
-  if (!csv) throw Error("cannot write '" + csv_path.string() + "'");
+  std::ostringstream csv;  // written whole, through a temporary file
   auto write_line = [&csv](const std::vector<std::string>& cells) {
     for (size_t i = 0; i < cells.size(); ++i) csv << (i ? "," : "") << CsvField(cells[i]);
     csv << "\n";
@@ -147,6 +144,7 @@ void WriteResults(const std::string& dir, const std::string& stem, const Results
     IsoCells(row.iso, &cells);
     write_line(cells);
   }
+  WriteFileAtomically(csv_path.string(), csv.str(), "batch results");
 }
 
 ResultsFile ReadResults(const std::string& json_path) {

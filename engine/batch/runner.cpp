@@ -2,7 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 
 extern char** environ;
@@ -104,7 +105,7 @@ std::string Parameters(const RunSpec& run) {
 // Set by SIGINT / SIGTERM: the batch stops its runs and leaves them unfinished (no marker),
 // so that a rerun redoes exactly those.
 volatile std::sig_atomic_t g_interrupted = 0;
-void OnInterrupt(int) { g_interrupted = 1; }
+void OnInterrupt(int signal) { g_interrupted = signal; }
 
 struct Running {
   pid_t pid;
@@ -122,19 +123,42 @@ pid_t Spawn(const BatchOptions& options, const std::string& script, const RunSpe
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
   const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, options.exe.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0)
-    throw Error("batch: cannot start '" + options.exe + "': " + std::strerror(rc));
+  // Everything the child needs is prepared before fork(): after it, only async-signal-safe
+  // calls until exec.
+  const int in_fd = open("/dev/null", O_RDONLY | O_CLOEXEC);
+  const int out_fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int err_fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (in_fd < 0 || out_fd < 0 || err_fd < 0) {
+    const std::string reason = std::strerror(errno);
+    for (int fd : {in_fd, out_fd, err_fd})
+      if (fd >= 0) close(fd);
+    throw Error("batch: cannot open the output files in '" + dir.string() + "': " + reason);
+  }
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    // Its own process group, so that a terminal's Ctrl-C reaches the sweep alone (which
+    // passes it on once), and SIGTERM when the sweep dies, however it dies.
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(128 + SIGTERM);  // the sweep died before prctl
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    dup2(in_fd, STDIN_FILENO);
+    dup2(out_fd, STDOUT_FILENO);
+    dup2(err_fd, STDERR_FILENO);
+    execv(options.exe.c_str(), argv.data());
+    _exit(127);
+  }
+  const int fork_errno = errno;
+  for (int fd : {in_fd, out_fd, err_fd}) close(fd);
+  if (pid < 0)
+    throw Error("batch: cannot start '" + options.exe + "': " + std::strerror(fork_errno));
+  setpgid(pid, pid);  // also from here, so the group exists before any signal is sent to it
   return pid;
 }
 
@@ -143,6 +167,17 @@ pid_t Spawn(const BatchOptions& options, const std::string& script, const RunSpe
 BatchOutcome RunBatch(const Sweep& sweep, const BatchOptions& options) {
   if (options.jobs < 1) throw Error("--jobs must be >= 1");
   if (options.out_dir.empty()) throw Error("batch: no output folder");
+  if (!options.allow_unused) {
+    const std::vector<std::string> unread = UnreadParameters(sweep);
+    if (!unread.empty()) {
+      std::string names;
+      for (const std::string& n : unread) names += (names.empty() ? "'" : ", '") + n + "'";
+      throw Error("sweep " + sweep.file + ": parameter" + (unread.size() > 1 ? "s " : " ") + names +
+                  " swept but never read by " + sweep.script +
+                  " (no clampsim.param of that name): every run would be the same; fix the "
+                  "name, or pass --allow-unused");
+    }
+  }
   const std::vector<RunSpec> runs = Shard(sweep.runs, options.shard_k, options.shard_n);
   const std::string script_bytes = ReadFile(sweep.script);
   const fs::path out_dir = options.out_dir;
@@ -213,14 +248,19 @@ BatchOutcome RunBatch(const Sweep& sweep, const BatchOptions& options) {
   sigaction(SIGTERM, &action, &old_term);
   while (finished < pending.size()) {
     if (g_interrupted) {
-      for (const Running& r : running) kill(r.pid, SIGTERM);
+      // Each run gets the signal once: it stops at its next control step and writes its
+      // summary ("interrupted"); without a marker, a rerun redoes it.
+      for (const Running& r : running) kill(-r.pid, SIGTERM);
       for (const Running& r : running) waitpid(r.pid, nullptr, 0);
       sigaction(SIGINT, &old_int, nullptr);
       sigaction(SIGTERM, &old_term, nullptr);
       if (options.progress_bar) std::fprintf(stderr, "\n");
-      throw Error("batch interrupted: " + std::to_string(outcome.skipped + finished) + " of " +
-                  std::to_string(runs.size()) + " runs finished and kept, " +
-                  std::to_string(running.size()) + " stopped; rerun the same command to resume");
+      std::fprintf(stderr,
+                   "clampsim: error: batch interrupted: %zu of %zu runs finished and kept, %zu "
+                   "stopped; rerun the same command to resume\n",
+                   outcome.skipped + finished, runs.size(), running.size());
+      outcome.signal = g_interrupted;
+      return outcome;
     }
     while (running.size() < static_cast<size_t>(options.jobs) && next < pending.size()) {
       const size_t i = pending[next++];
@@ -279,10 +319,7 @@ BatchOutcome RunBatch(const Sweep& sweep, const BatchOptions& options) {
     marker["exit_code"] = exit_code;
     marker["message"] = message;
     marker["wall_time_s"] = wall;
-    {
-      std::ofstream out(dir / kMarker);
-      out << marker.dump(2) << "\n";
-    }
+    WriteFileAtomically((dir / kMarker).string(), marker.dump(2) + "\n", "batch");
     rows[i] = ReadRow(runs[i], dir, marker);
     ++finished;
     ++outcome.ran;

@@ -18,15 +18,22 @@ struct BatchOptions {
   int jobs = 1;
   int shard_k = 1, shard_n = 1;
   bool progress_bar = false;  // one redrawn bar (a terminal); else one line per finished run
+  // A grid or list parameter the script never names fails the sweep before any run (a typo
+  // would run every case alike); true accepts it.
+  bool allow_unused = false;
 };
 
 struct BatchOutcome {
   std::vector<ResultRow> rows;  // in run order
   int ran = 0, skipped = 0, failed = 0;
   std::string results_stem;  // "results" or "results-K-of-N"
+  int signal = 0;  // SIGINT/SIGTERM that stopped the sweep (no results file then), or 0
 };
 
-// Progress and the final account go to stderr.
+// Progress and the final account go to stderr. Each run is its own process group, and dies
+// with the sweep: SIGINT/SIGTERM of the sweep reach each run once (its summary then says
+// "interrupted"), and a run whose sweep is killed gets SIGTERM from the kernel
+// (PR_SET_PDEATHSIG), so no run outlives its sweep.
 BatchOutcome RunBatch(const Sweep& sweep, const BatchOptions& options);
 
 }  // namespace clampsim::batch

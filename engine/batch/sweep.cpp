@@ -1,8 +1,12 @@
 #include "batch/sweep.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
 #include <memory>
 
 #include <lua.hpp>
@@ -137,13 +141,56 @@ Sweep LoadSweep(const std::string& path) {
     run.id = std::string(width - id.size(), '0') + id;
     run.parameters = fixed;
     for (const auto& [name, value] : combos[i]) {
+      if (std::find(sweep.swept.begin(), sweep.swept.end(), name) == sweep.swept.end())
+        sweep.swept.push_back(name);
       if (fixed.count(name))
         throw Error("sweep " + path + ": '" + name + "' is both fixed (set) and swept");
       run.parameters[name] = value;
     }
     sweep.runs.push_back(std::move(run));
   }
+  std::sort(sweep.swept.begin(), sweep.swept.end());
   return sweep;
+}
+
+std::vector<std::string> UnreadParameters(const Sweep& sweep) {
+  // The script's text and that of the Lua files it names (a regression script dofile()s its
+  // experiment), one level deep.
+  auto read = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  std::string text = read(sweep.script);
+  const fs::path dir = fs::path(sweep.script).parent_path();
+  std::vector<std::string> named;
+  for (size_t at = text.find(".lua"); at != std::string::npos; at = text.find(".lua", at + 4)) {
+    const size_t end = at + 4;
+    if (end >= text.size() || (text[end] != '"' && text[end] != '\'')) continue;
+    const size_t start = text.find_last_of("\"'", at);
+    if (start == std::string::npos || text[start] != text[end]) continue;
+    named.push_back(text.substr(start + 1, end - start - 1));
+  }
+  for (const std::string& name : named) {
+    for (const fs::path& p : {fs::path(name), dir / name, dir.parent_path() / name}) {
+      std::error_code ec;
+      if (fs::is_regular_file(p, ec)) {
+        text += read(p);
+        break;
+      }
+    }
+  }
+  const std::set<std::string> options = {"dt", "duration", "seed", "accuracy", "max_step",
+                                         "integrator"};
+  std::vector<std::string> unread;
+  for (const std::string& name : sweep.swept) {
+    if (options.count(name)) continue;
+    if (text.find("\"" + name + "\"") == std::string::npos &&
+        text.find("'" + name + "'") == std::string::npos)
+      unread.push_back(name);
+  }
+  return unread;
 }
 
 std::vector<RunSpec> Shard(const std::vector<RunSpec>& runs, int k, int n) {

@@ -25,10 +25,17 @@ struct Sweep {
   std::string name;
   std::string script;  // the base script's path
   std::vector<RunSpec> runs;
+  std::vector<std::string> swept;  // the grid's or list's parameter names, sorted
 };
 
 // Throws clampsim::Error naming the file and the field.
 Sweep LoadSweep(const std::string& path);
+
+// The sweep's grid or list parameters that its script never reads. A parameter counts as read
+// when the script, or a Lua file it names ("x.lua"), names it as a quoted string (as
+// clampsim.param("k", ...) does), or when it is one of the clampsim.new options that --set
+// overrides (dt, duration, seed, accuracy, max_step, integrator).
+std::vector<std::string> UnreadParameters(const Sweep& sweep);
 
 // The K-th of N slices (1-based): runs i (0-based) with i mod N = K - 1. Round-robin, so a
 // grid's expensive corner spreads over the shards.

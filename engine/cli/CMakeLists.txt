@@ -4,3 +4,8 @@ target_link_libraries(clampsim PRIVATE clampsim_lua clampsim_batch clampsim_geom
                       nlohmann_json::nlohmann_json clampsim_simbody)
 target_compile_definitions(clampsim PRIVATE CLAMPSIM_VERSION="${PROJECT_VERSION}"
                            CLAMPSIM_DATA_DIR="${PROJECT_SOURCE_DIR}")
+
+# The bad-input table and the signal tests run the executable (tests/bad_input/cases.txt).
+clampsim_add_test(bad_input_test SOURCES test/bad_input_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(bad_input_test PRIVATE CLAMPSIM_EXE="$<TARGET_FILE:clampsim>")
+add_dependencies(bad_input_test clampsim)

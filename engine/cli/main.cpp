@@ -2,6 +2,7 @@
 // tests (test) and the thesis suite (suite), run benchmarks, generate robot meshes.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -18,10 +19,13 @@
 #include "cli/regression_test.h"
 #include "cli/suite_command.h"
 #include "clamp/obb_tree_cache.h"
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "geometry/panda_meshes.h"
 #include "lua/script.h"
 #include "render/plot.h"
+#include "render/renderer.h"
+#include "sim/run_guard.h"
 
 #ifndef CLAMPSIM_VERSION
 #define CLAMPSIM_VERSION "0.0.0"
@@ -45,9 +49,21 @@ int RunCommand(const std::string& script, const std::string& out,
   const clampsim::lua::ScriptOutcome outcome = clampsim::lua::RunScript(options);
   for (const std::string& name : outcome.unused_sets)
     std::fprintf(stderr, "clampsim: warning: --set %s was not read by the script\n", name.c_str());
-  for (const std::string& dir : outcome.out_dirs)
-    if (!dir.empty()) std::printf("clampsim: output in %s (log.csv, summary.json)\n", dir.c_str());
+  for (const std::string& dir : outcome.out_dirs) {
+    if (dir.empty()) continue;
+    std::string files;  // only the files that are there
+    for (const char* name : {"log.csv", "summary.json"})
+      if (std::filesystem::exists(std::filesystem::path(dir) / name))
+        files += std::string(files.empty() ? "" : ", ") + name;
+    if (!files.empty()) std::printf("clampsim: output in %s (%s)\n", dir.c_str(), files.c_str());
+  }
   for (const std::string& table : outcome.iso_tables) std::printf("%s", table.c_str());
+  if (outcome.signal) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "clampsim: interrupted by %s; the outputs say so\n",
+                 clampsim::sim::SignalName(outcome.signal).c_str());
+    return clampsim::sim::SignalExitCode(outcome.signal);
+  }
   // clampsim.expect_* also count in a plain run: a failed one fails the command.
   int failed = 0;
   for (const clampsim::lua::Expectation& e : outcome.expectations) {
@@ -77,15 +93,17 @@ std::string SelfPath(const char* argv0) {
 }
 
 int BatchCommand(const std::string& sweep_file, const std::string& out, int jobs,
-                 const std::string& shard, const char* argv0) {
+                 const std::string& shard, bool allow_unused, const char* argv0) {
   const clampsim::batch::Sweep sweep = clampsim::batch::LoadSweep(sweep_file);
   clampsim::batch::BatchOptions options;
   options.exe = SelfPath(argv0);
   options.out_dir = out.empty() ? (std::filesystem::path("out") / sweep.name).string() : out;
   options.jobs = jobs;
+  options.allow_unused = allow_unused;
   if (!shard.empty()) std::tie(options.shard_k, options.shard_n) = clampsim::batch::ParseShard(shard);
   options.progress_bar = isatty(fileno(stderr)) && std::getenv("CI") == nullptr;
   const clampsim::batch::BatchOutcome outcome = clampsim::batch::RunBatch(sweep, options);
+  if (outcome.signal) return clampsim::sim::SignalExitCode(outcome.signal);
   return outcome.failed ? 1 : 0;
 }
 
@@ -140,6 +158,9 @@ int main(int argc, char** argv) {
   batch->add_option("--jobs,-j", jobs, "Runs at a time")->capture_default_str();
   batch->add_option("--shard", shard, "Run only the K-th of N slices, K/N (e.g. 2/4)");
   batch->add_option("--out", batch_out, "Sweep folder (default out/<sweep name>)");
+  bool allow_unused = false;
+  batch->add_flag("--allow-unused", allow_unused,
+                  "Run even when a swept parameter is never read by the script");
 
   std::vector<std::string> merge_dirs;
   std::string merge_out;
@@ -221,6 +242,8 @@ int main(int argc, char** argv) {
   plot->add_option("--height", plot_spec.height, "Height, px")->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
+  // SIGINT/SIGTERM stop a run at its next control step with its outputs written (run_guard.h).
+  if (*run || *test || *render) clampsim::sim::InstallInterruptHandlers();
   try {
     if (*run) return RunCommand(script, out, sets);
     if (*bench) return clampsim::cli::RunBenchmark(bench_name);
@@ -229,7 +252,7 @@ int main(int argc, char** argv) {
       if (obbtree_no_cache) obbtree_options.cache_dir.clear();
       return clampsim::cli::RunObbTreeCommand(obbtree_options);
     }
-    if (*batch) return BatchCommand(sweep_file, batch_out, jobs, shard, argv[0]);
+    if (*batch) return BatchCommand(sweep_file, batch_out, jobs, shard, allow_unused, argv[0]);
     if (*merge) return MergeCommand(merge_dirs, merge_out);
     if (*suite) {
       suite_options.exe = SelfPath(argv[0]);
@@ -251,8 +274,19 @@ int main(int argc, char** argv) {
           throw clampsim::Error("--set '" + s + "': expected name=value");
         options.sets[s.substr(0, eq)] = s.substr(eq + 1);
       }
-      std::filesystem::remove(render_out);  // so a script that never calls sim:run() is caught
-      options.render.file = render_out;
+      if (width <= 0 || width > 16384 || height <= 0 || height > 16384) {
+        throw clampsim::Error("render: --width " + std::to_string(width) + " --height " +
+                              std::to_string(height) + ": each must be in [1, 16384] px");
+      }
+      const std::vector<std::string> cameras = clampsim::render::CameraNames();
+      if (std::find(cameras.begin(), cameras.end(), camera) == cameras.end())
+        throw clampsim::Error("render: --camera '" + camera + "': expected front, side, top or iso");
+      // Rendered to a new temporary file, renamed over --out only on success: a failure never
+      // removes an earlier image, and a script that never calls sim:run() is caught.
+      clampsim::CreateParentFolder(render_out, "render --out");
+      const std::string temporary = clampsim::TemporaryPathFor(render_out) + ".png";
+      std::filesystem::remove(temporary);
+      options.render.file = temporary;
       options.render.camera = camera;
       options.render.width = width;
       options.render.height = height;
@@ -261,11 +295,13 @@ int main(int argc, char** argv) {
         clampsim::lua::RunScript(options);
       } catch (...) {
         std::filesystem::remove_all(options.out_dir);
+        std::filesystem::remove(temporary);
         throw;
       }
       std::filesystem::remove_all(options.out_dir);  // the unrun summary is of no use
-      if (!std::filesystem::exists(render_out))
+      if (!std::filesystem::exists(temporary))
         throw clampsim::Error("render: " + scene + " never called sim:run(): nothing to render");
+      clampsim::CommitTemporary(temporary, render_out, "render");
       std::printf("clampsim: wrote %s\n", render_out.c_str());
       return 0;
     }

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "lua/script.h"
 
@@ -27,6 +28,28 @@ Json ReadJsonFile(const std::string& path) {
   } catch (const std::exception& e) {
     throw Error("'" + path + "' is not valid JSON: " + e.what());
   }
+}
+
+// A golden entry's number `field`: finite, and >= 0 unless `signed_ok`; the error names the
+// file, the key and the field.
+double GoldenNumber(const Json& entry, const char* field, double fallback, bool signed_ok,
+                    const std::string& path, const std::string& key) {
+  if (!entry.is_object())
+    throw Error("golden '" + path + "': results." + key + " must be an object {value = ...}");
+  if (!entry.contains(field)) {
+    if (std::string(field) == "value")
+      throw Error("golden '" + path + "': results." + key + " has no 'value'");
+    return fallback;
+  }
+  const Json& v = entry[field];
+  if (!v.is_number())
+    throw Error("golden '" + path + "': results." + key + "." + field + " = " + v.dump() +
+                " must be a number");
+  const double x = v.get<double>();
+  if (!std::isfinite(x) || (!signed_ok && x < 0))
+    throw Error("golden '" + path + "': results." + key + "." + field + " = " + v.dump() +
+                " must be a finite number" + (signed_ok ? "" : " >= 0"));
+  return x;
 }
 
 std::string Num(double v) {
@@ -90,16 +113,16 @@ int RunRegressionTest(const TestOptions& options) {
     for (const auto& [key, entry] : old_results.items())
       if (!golden["results"].contains(key))
         std::printf("  note: golden %s dropped (the run no longer records it)\n", key.c_str());
-    fs::create_directories(fs::path(golden_path).parent_path());
-    std::ofstream(golden_path) << golden.dump(2) << "\n";
+    WriteFileAtomically(golden_path, golden.dump(2) + "\n", "golden");
     std::printf("  wrote %s (%zu values)\n", golden_path.c_str(), golden["results"].size());
   } else if (has_golden) {
     const Json golden = ReadJsonFile(golden_path);
     const Json golden_results = golden.value("results", Json::object());  // outlives the loop
     for (const auto& [key, entry] : golden_results.items()) {
       ++checks;
-      const double g = entry.at("value").get<double>();
-      const double tol = entry.value("tolerance", 0.0) + entry.value("rel_tolerance", 0.0) * std::abs(g);
+      const double g = GoldenNumber(entry, "value", 0, true, golden_path, key);
+      const double tol = GoldenNumber(entry, "tolerance", 0, false, golden_path, key) +
+                         GoldenNumber(entry, "rel_tolerance", 0, false, golden_path, key) * std::abs(g);
       std::string line;
       bool pass = false;
       if (!results.contains(key) || !results[key].is_number()) {

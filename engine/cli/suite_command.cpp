@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "render/plot.h"
 
@@ -120,9 +121,10 @@ void RunScript(const SuiteOptions& options, ScriptRun& run) {
     run.message = reason.substr(0, reason.find('\n'));  // the message, not the traceback
   }
   run.ok = run.message.empty();
-  std::ofstream(dir / "suite_run.json")
-      << Json{{"ok", run.ok}, {"message", run.message}, {"wall_time_s", run.wall_s},
-              {"quick", options.quick}}.dump(1) << "\n";
+  WriteFileAtomically((dir / "suite_run.json").string(),
+                      Json{{"ok", run.ok}, {"message", run.message}, {"wall_time_s", run.wall_s},
+                           {"quick", options.quick}}.dump(1) + "\n",
+                      "suite");
 }
 
 // --report-only: the outcome of an earlier run from its folder.
@@ -224,8 +226,7 @@ std::string MachineLine() {
 void WriteReport(const SuiteOptions& options, const Json& spec, const std::vector<ScriptRun>& runs,
                  double total_s) {
   const fs::path path = fs::path(options.out_dir) / "REPORT.md";
-  std::ofstream md(path);
-  if (!md) throw Error("suite: cannot write '" + path.string() + "'");
+  std::ostringstream md;  // written whole, through a temporary file, at the end
   char buf[64];
   md << "# Thesis evaluation: the thesis' values next to ours\n\n";
   md << "Written by `clampsim suite" << (options.quick ? " --quick" : "") << "` on "
@@ -285,6 +286,7 @@ void WriteReport(const SuiteOptions& options, const Json& spec, const std::vecto
     md << "\n## Not covered\n\n";
     for (const Json& item : spec["not_covered"]) md << "- " << item.get<std::string>() << "\n";
   }
+  WriteFileAtomically(path.string(), md.str(), "suite");
 }
 
 void CheckSpec(const Json& spec, const std::string& file) {

@@ -74,24 +74,34 @@ std::unique_ptr<control::JointController> MakeCartesianController(lua_State* L, 
   p.D_rot = Vec3Field(L, 3, "D_rot", p.D_rot, ctx);
   p.Lambda_d_rot = Vec3Field(L, 3, "lambda_d_rot", p.Lambda_d_rot, ctx);
   p.nullspace = OptBoolField(L, 3, "nullspace", p.nullspace, ctx);
-  p.K_null = OptNumberField(L, 3, "K_null", p.K_null, ctx);
-  p.D_null = OptNumberField(L, 3, "D_null", p.D_null, ctx);
+  const double kHuge = std::numeric_limits<double>::max();
+  p.K_null = OptRangeField(L, 3, "K_null", p.K_null, 0, kHuge, false, ctx);
+  p.D_null = OptRangeField(L, 3, "D_null", p.D_null, 0, kHuge, false, ctx);
   p.ideal = OptBoolField(L, 3, "ideal", p.ideal, ctx);
-  p.f_max_clamp = OptNumberField(L, 3, "f_max_clamp", p.f_max_clamp, ctx);
+  p.f_max_clamp = OptRangeField(L, 3, "f_max_clamp", p.f_max_clamp, 0, kHuge, false, ctx);
   p.zone_f_max = OptBoolField(L, 3, "zone_f_max", p.zone_f_max, ctx);
-  p.f_max_free = OptNumberField(L, 3, "f_max_free", p.f_max_free, ctx);
-  p.v_max_free = OptNumberField(L, 3, "v_max", p.v_max_free, ctx);
-  p.contact_threshold = OptNumberField(L, 3, "contact_threshold", p.contact_threshold, ctx);
-  p.contact_release = OptNumberField(L, 3, "contact_release", p.contact_threshold / 2, ctx);
-  p.g_u = OptNumberField(L, 3, "g_u", p.g_u, ctx);
-  p.filter_tau = OptNumberField(L, 3, "filter_tau", p.filter_tau, ctx);
+  p.f_max_free = OptRangeField(L, 3, "f_max_free", p.f_max_free, 0, kHuge, false, ctx);
+  p.v_max_free = OptRangeField(L, 3, "v_max", p.v_max_free, 0, kHuge, false, ctx);
+  p.contact_threshold = OptRangeField(L, 3, "contact_threshold", p.contact_threshold, 0, kHuge, false, ctx);
+  p.contact_release = OptRangeField(L, 3, "contact_release", p.contact_threshold / 2, 0, kHuge, false, ctx);
+  p.g_u = OptRangeField(L, 3, "g_u", p.g_u, 0, kHuge, false, ctx);
+  p.filter_tau = OptRangeField(L, 3, "filter_tau", p.filter_tau, 0, kHuge, false, ctx);
   p.stability = OptBoolField(L, 3, "stability", p.stability, ctx);
-  p.v_max_dynamic = OptNumberField(L, 3, "v_max_dynamic", p.v_max_dynamic, ctx);
-  p.v_quasi_static = OptNumberField(L, 3, "v_quasi_static", p.v_quasi_static, ctx);
+  p.v_max_dynamic = OptRangeField(L, 3, "v_max_dynamic", p.v_max_dynamic, 0, kHuge, false, ctx);
+  p.v_quasi_static = OptRangeField(L, 3, "v_quasi_static", p.v_quasi_static, 0, kHuge, false, ctx);
   p.observer_gain = OptVectorField(L, 3, "observer_gain", n, Eigen::VectorXd::Constant(n, 100.0), ctx);
-  p.lambda_damping = OptNumberField(L, 3, "lambda_damping", p.lambda_damping, ctx);
-  p.jc_damping = OptNumberField(L, 3, "jc_damping", p.jc_damping, ctx);
+  for (int i = 0; i < n; ++i)
+    CheckRange(p.observer_gain(i), 0, kHuge, true, ctx + ": observer_gain[" + std::to_string(i + 1) + "]");
+  const std::pair<const char*, const Eigen::Vector3d*> gains[] = {
+      {"K", &p.K}, {"D", &p.D}, {"lambda_d", &p.Lambda_d}, {"K_rot", &p.K_rot},
+      {"D_rot", &p.D_rot}, {"lambda_d_rot", &p.Lambda_d_rot}};
+  for (const auto& [key, g] : gains)
+    for (int i = 0; i < 3; ++i)
+      CheckRange((*g)(i), 0, kHuge, false, ctx + ": " + key + "[" + std::to_string(i + 1) + "]");
+  p.lambda_damping = OptRangeField(L, 3, "lambda_damping", p.lambda_damping, 0, kHuge, false, ctx);
+  p.jc_damping = OptRangeField(L, 3, "jc_damping", p.jc_damping, 0, kHuge, false, ctx);
   p.dt = sim.options().dt;
+  CheckConfigured(L, sim, ctx);
   auto controller = std::make_unique<control::CartesianController>(p, sim.model(), sim.q());
 
   // Where the contact is: "flange" (the end-effector point), "ground_truth" (contact module),
@@ -217,6 +227,7 @@ int l_ctl_targets(lua_State* L) {
       CheckKeys(L, 3, {"loop"}, ctx);
       loop = OptBoolField(L, 3, "loop", false, ctx);
     }
+    CheckConfigured(L, sim, ctx);
     const Eigen::Isometry3d X_WL = sim.model().CalcLinkPose(c.params().link, sim.q());
     std::vector<control::CartesianTarget> targets;
     const int count = static_cast<int>(lua_rawlen(L, 2));
@@ -252,7 +263,8 @@ int l_ctl_targets(lua_State* L) {
 int l_ctl_set_force_limit(lua_State* L) {
   return Guard(L, [L] {
     control::CartesianController& c = CheckCartesian(L, "controller:set_force_limit");
-    const double f_max = luaL_checknumber(L, 2);
+    const double f_max = CheckFiniteArg(L, 2, "controller:set_force_limit f_max");
+    CheckRange(f_max, 0, std::numeric_limits<double>::max(), true, "controller:set_force_limit f_max (N)");
     const bool clamping = lua_isnoneornil(L, 3) ? true : lua_toboolean(L, 3);
     c.SetForceLimit(f_max, clamping);
     return 0;

@@ -205,14 +205,10 @@ int l_snapshot(lua_State* L) {
 
 std::vector<double> NumberList(lua_State* L, int index, const std::string& what) {
   std::vector<double> out;
-  if (lua_type(L, index) == LUA_TNUMBER) return {lua_tonumber(L, index)};
+  if (lua_type(L, index) == LUA_TNUMBER) return {CheckFiniteArg(L, index, what)};
   if (!lua_istable(L, index)) throw Error(what + ": expected a number or a list of numbers");
-  for (int i = 1; i <= static_cast<int>(lua_rawlen(L, index)); ++i) {
-    lua_rawgeti(L, index, i);
-    if (lua_type(L, -1) != LUA_TNUMBER) throw Error(what + ": expected a list of numbers");
-    out.push_back(lua_tonumber(L, -1));
-    lua_pop(L, 1);
-  }
+  const Eigen::VectorXd v = ToVector(L, index, -1, what);
+  out.assign(v.data(), v.data() + v.size());
   return out;
 }
 

@@ -1,5 +1,7 @@
 // Lua bindings of engine/robot and engine/control: the Robot (state, model queries) and its
 // joint controllers.
+#include <limits>
+
 #include "lua/bindings.h"
 #include "lua/lua_util.h"
 
@@ -19,10 +21,33 @@ sim::Simulation& UpdRobotSim(lua_State* L) {
 
 int NumDofs(lua_State* L) { return RobotSim(L).robot().num_dofs(); }
 
+// The robot's q now, once its state was set.
+Eigen::VectorXd CurrentQ(lua_State* L, const std::string& what) {
+  CheckConfigured(L, RobotSim(L), what);
+  return RobotSim(L).q();
+}
+
 // Optional configuration argument: the robot's current q when absent.
 Eigen::VectorXd OptQ(lua_State* L, int index, const char* what) {
-  if (lua_isnoneornil(L, index)) return RobotSim(L).q();
+  if (lua_isnoneornil(L, index)) return CurrentQ(L, what);
   return ToVector(L, index, NumDofs(L), what);
+}
+
+// Joint values a script sets: finite (ToVector), and within the URDF limits widened by one
+// radian (or metre) for limited joints, within +-100 elsewhere, so that the limit springs or a
+// wrapped angle cannot start a run with an arbitrary energy.
+void CheckJointValues(lua_State* L, const Eigen::VectorXd& q, const std::string& what) {
+  const robot::RobotDescription& d = RobotSim(L).robot().description();
+  for (int i = 0; i < d.num_dofs(); ++i) {
+    const robot::JointDescription& j = d.movable_joint(i);
+    const bool limited = j.q_min > -1e29 && j.q_max < 1e29;
+    const double lo = limited ? j.q_min - 1 : -100, hi = limited ? j.q_max + 1 : 100;
+    if (q(i) < lo || q(i) > hi) {
+      throw Error(what + ": joint " + std::to_string(i + 1) + " ('" + j.name + "') = " +
+                  FormatNumber(q(i)) + " is outside [" + FormatNumber(lo) + ", " +
+                  FormatNumber(hi) + "]");
+    }
+  }
 }
 
 int LinkIndex(lua_State* L, int index, const char* what) {
@@ -38,6 +63,7 @@ Eigen::Vector3d OptPoint(lua_State* L, int index, const char* what) {
 template <Eigen::VectorXd (sim::Simulation::*Getter)() const>
 int l_vector(lua_State* L) {
   return Guard(L, [L] {
+    CheckConfigured(L, RobotSim(L), "robot state query");
     PushVector(L, (RobotSim(L).*Getter)());
     return 1;
   });
@@ -46,7 +72,9 @@ int l_vector(lua_State* L) {
 int l_set_q(lua_State* L) {
   return Guard(L, [L] {
     const int n = NumDofs(L);
+    CheckNotInsideStep(L, "robot:set_q");
     const Eigen::VectorXd q = ToVector(L, 2, n, "robot:set_q");
+    CheckJointValues(L, q, "robot:set_q");
     Eigen::VectorXd qdot = Eigen::VectorXd::Zero(n);
     bool preload = true;
     if (lua_istable(L, 3)) {
@@ -54,7 +82,10 @@ int l_set_q(lua_State* L) {
       qdot = OptVectorField(L, 3, "qdot", n, qdot, "robot:set_q");
       preload = OptBoolField(L, 3, "preload", true, "robot:set_q");
     }
+    CheckRange(qdot.cwiseAbs().maxCoeff(), 0, RobotSim(L).options().max_speed, false,
+               "robot:set_q: max |qdot| (rad/s, the divergence bound max_speed)");
     UpdRobotSim(L).SetConfiguration(q, qdot, preload);
+    MarkConfigured(L, RobotSim(L));
     return 0;
   });
 }
@@ -62,11 +93,14 @@ int l_set_q(lua_State* L) {
 int l_set_theta(lua_State* L) {
   return Guard(L, [L] {
     const int n = NumDofs(L);
+    CheckNotInsideStep(L, "robot:set_theta");
     const Eigen::VectorXd theta = ToVector(L, 2, n, "robot:set_theta");
+    CheckJointValues(L, theta, "robot:set_theta");
     const Eigen::VectorXd thetadot = lua_isnoneornil(L, 3)
                                          ? Eigen::VectorXd::Zero(n)
                                          : ToVector(L, 3, n, "robot:set_theta (thetadot)");
     UpdRobotSim(L).SetMotorState(theta, thetadot);
+    MarkConfigured(L, RobotSim(L));
     return 0;
   });
 }
@@ -175,7 +209,7 @@ int l_coriolis(lua_State* L) {
   return Guard(L, [L] {
     const Eigen::VectorXd q = OptQ(L, 2, "robot:coriolis q");
     const Eigen::VectorXd qdot = lua_isnoneornil(L, 3)
-                                     ? RobotSim(L).qdot()
+                                     ? (CheckConfigured(L, RobotSim(L), "robot:coriolis"), RobotSim(L).qdot())
                                      : ToVector(L, 3, NumDofs(L), "robot:coriolis qdot");
     PushVector(L, RobotSim(L).model().CalcCoriolisTorques(q, qdot));
     return 1;
@@ -189,6 +223,20 @@ int l_lambda(lua_State* L) {
                                                  OptQ(L, 4, "robot:lambda q")));
     return 1;
   });
+}
+
+// A controller's default target: the configuration now, which needs a set state.
+Eigen::VectorXd DefaultTarget(lua_State* L, const std::string& ctx) {
+  if (!HasField(L, 3, "q_d")) return CurrentQ(L, ctx + " (give q_d, or)");
+  return Eigen::VectorXd::Zero(NumDofs(L));
+}
+
+// Gains must be finite (ToVector) and >= 0: a negative gain would turn a controller unstable.
+Eigen::VectorXd NonNegativeGains(const Eigen::VectorXd& k, const std::string& what) {
+  for (int i = 0; i < k.size(); ++i)
+    CheckRange(k(i), 0, std::numeric_limits<double>::max(), false,
+               what + "[" + std::to_string(i + 1) + "]");
+  return k;
 }
 
 // Pushes the sensor table a Lua controller function receives.
@@ -213,6 +261,8 @@ int l_controller(lua_State* L) {
     sim::Simulation& sim = UpdRobotSim(L);
     const int n = NumDofs(L);
     const std::string name = luaL_checkstring(L, 2);
+    // The running controller would be destroyed under its own call.
+    CheckNotInsideStep(L, "robot:controller");
     if (lua_isnoneornil(L, 3)) {
       lua_settop(L, 2);
       lua_newtable(L);
@@ -230,14 +280,16 @@ int l_controller(lua_State* L) {
     if (name == "pd_gravity") {
       CheckKeys(L, 3, {"kp", "kd", "q_d"}, ctx);
       controller = std::make_unique<control::PdGravityController>(
-          OptVectorField(L, 3, "q_d", n, sim.q(), ctx), OptVectorField(L, 3, "kp", n, k_default, ctx),
-          OptVectorField(L, 3, "kd", n, d_default, ctx));
+          OptVectorField(L, 3, "q_d", n, DefaultTarget(L, ctx), ctx),
+          NonNegativeGains(OptVectorField(L, 3, "kp", n, k_default, ctx), ctx + " kp"),
+          NonNegativeGains(OptVectorField(L, 3, "kd", n, d_default, ctx), ctx + " kd"));
     } else if (name == "joint_impedance") {
       CheckKeys(L, 3, {"stiffness", "damping_ratio", "q_d"}, ctx);
       controller = std::make_unique<control::JointImpedanceController>(
-          OptVectorField(L, 3, "q_d", n, sim.q(), ctx),
-          OptVectorField(L, 3, "stiffness", n, k_default, ctx),
-          OptVectorField(L, 3, "damping_ratio", n, Eigen::VectorXd::Constant(n, 1.0), ctx));
+          OptVectorField(L, 3, "q_d", n, DefaultTarget(L, ctx), ctx),
+          NonNegativeGains(OptVectorField(L, 3, "stiffness", n, k_default, ctx), ctx + " stiffness"),
+          NonNegativeGains(OptVectorField(L, 3, "damping_ratio", n, Eigen::VectorXd::Constant(n, 1.0), ctx),
+                           ctx + " damping_ratio"));
     } else if (name == "lua") {
       CheckKeys(L, 3, {"fn"}, ctx);
       if (lua_getfield(L, 3, "fn") != LUA_TFUNCTION)
@@ -247,6 +299,7 @@ int l_controller(lua_State* L) {
       const int robot_ref = luaL_ref(L, LUA_REGISTRYINDEX);
       controller = std::make_unique<control::FunctionController>(
           "lua", [L, fn_ref, robot_ref, n](const control::JointSensors& s) {
+            DepthScope scope(&GetContext(L).controller_depth);
             lua_rawgeti(L, LUA_REGISTRYINDEX, fn_ref);
             PushSensors(L, s);
             lua_rawgeti(L, LUA_REGISTRYINDEX, robot_ref);
@@ -287,7 +340,9 @@ int l_ctl_set_target(lua_State* L) {
     control::JointTargetController& c = CheckTargetController(L, "controller:set_target");
     auto* ref = static_cast<ControllerRef*>(lua_touserdata(L, 1));
     const Eigen::VectorXd q = ToVector(L, 2, ref->sim->robot().num_dofs(), "controller:set_target");
-    c.SetTarget(q, ref->sim->time(), luaL_optnumber(L, 3, 0.0));
+    const double duration = lua_isnoneornil(L, 3) ? 0.0 : CheckFiniteArg(L, 3, "controller:set_target duration");
+    CheckRange(duration, 0, std::numeric_limits<double>::max(), false, "controller:set_target duration (s)");
+    c.SetTarget(q, ref->sim->time(), duration);
     return 0;
   });
 }

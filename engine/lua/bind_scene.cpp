@@ -1,5 +1,7 @@
 // Lua bindings of engine/scene: body parts in the scene (sim:bodypart) and collaborative zones
 // (sim:zone, sim:zone_limits). Adds methods to the Simulation type and the BodyPart type.
+#include <limits>
+
 #include "lua/bindings.h"
 #include "lua/lua_util.h"
 #include "lua/scene_files.h"
@@ -52,11 +54,15 @@ int l_bodypart(lua_State* L) {
     if (mount != "spring" && mount != "fixed")
       throw Error(ctx + ": mount = '" + mount + "': expected 'spring' or 'fixed'");
     spec.fixed = mount == "fixed";
-    spec.mount_stiffness = OptNumberField(L, 3, "stiffness", spec.mount_stiffness, ctx);
-    spec.mount_damping = OptNumberField(L, 3, "damping", spec.mount_damping, ctx);
-    spec.dissipation = OptNumberField(L, 3, "dissipation", spec.dissipation, ctx);
-    spec.friction = OptNumberField(L, 3, "friction", spec.friction, ctx);
-    spec.overlap_tolerance = OptNumberField(L, 3, "overlap_tolerance", spec.overlap_tolerance, ctx);
+    const double kHuge = std::numeric_limits<double>::max();
+    spec.mount_stiffness = OptRangeField(L, 3, "stiffness", spec.mount_stiffness, 0, kHuge, true, ctx);
+    // Absent: critical damping (the spec's -1); a given damping must be >= 0.
+    if (HasField(L, 3, "damping"))
+      spec.mount_damping = OptRangeField(L, 3, "damping", 0, 0, kHuge, false, ctx);
+    spec.dissipation = OptRangeField(L, 3, "dissipation", spec.dissipation, 0, kHuge, false, ctx);
+    spec.friction = OptRangeField(L, 3, "friction", spec.friction, 0, kHuge, false, ctx);
+    spec.overlap_tolerance =
+        OptRangeField(L, 3, "overlap_tolerance", spec.overlap_tolerance, 0, 1, false, ctx);
     sim->AddBodyPart(spec);
     NewUserdata<BodyPartRef>(L, kBodyPartType, BodyPartRef{sim, spec.name});
     return 1;
@@ -78,6 +84,8 @@ int l_zone(lua_State* L) {
     CheckKeys(L, -1, {"center", "size", "rpy"}, ctx + " box");
     const Eigen::Vector3d center = OptVectorField(L, -1, "center", 3, Eigen::Vector3d::Zero(), ctx);
     zone.size = OptVectorField(L, -1, "size", 3, Eigen::Vector3d::Zero(), ctx);
+    for (int k = 0; k < 3; ++k)
+      CheckRange(zone.size(k), 0, 1e4, true, ctx + " box size[" + std::to_string(k + 1) + "] (m)");
     zone.X_WZ.linear() =
         RotationFromRpy(OptVectorField(L, -1, "rpy", 3, Eigen::Vector3d::Zero(), ctx));
     zone.X_WZ.translation() = center;

@@ -1,11 +1,14 @@
 // Lua bindings of engine/sim: clampsim.new{...} and the Simulation methods.
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "lua/bindings.h"
 #include "lua/drive_params_file.h"
 #include "lua/lua_util.h"
 #include "lua/scene_files.h"
 #include "robot/robot_description.h"
+#include "sim/run_guard.h"
 
 namespace clampsim::lua {
 namespace {
@@ -26,6 +29,7 @@ sim::Simulation::Callback MakeCallback(lua_State* L, int fn_index, int sim_index
   lua_pushvalue(L, sim_index);
   const int sim_ref = luaL_ref(L, LUA_REGISTRYINDEX);
   return [L, fn_ref, sim_ref](sim::Simulation&) {
+    DepthScope scope(&GetContext(L).callback_depth);
     lua_rawgeti(L, LUA_REGISTRYINDEX, fn_ref);
     lua_rawgeti(L, LUA_REGISTRYINDEX, sim_ref);
     ProtectedCall(L, 1, 0);
@@ -53,25 +57,51 @@ int l_new(lua_State* L) {
     luaL_checktype(L, 1, LUA_TTABLE);
     CheckKeys(L, 1,
               {"dt", "duration", "seed", "out", "integrator", "accuracy", "max_step", "gravity",
-               "max_speed", "progress"},
+               "max_speed", "progress", "max_integrator_steps", "max_step_wall_time"},
               ctx);
     ScriptContext& context = GetContext(L);
     sim::SimulationOptions o;
+    // Each number is checked where it enters, --set values included: a NaN must never switch a
+    // check off, and a control period outside [1 us, duration] would run no step or billions.
+    const double kHuge = std::numeric_limits<double>::max();
     o.dt = SetOr(context, "dt", OptNumberField(L, 1, "dt", o.dt, ctx));
+    CheckRange(o.dt, 1e-6, 1, false, ctx + ": dt (s)");
     o.duration = SetOr(context, "duration", OptNumberField(L, 1, "duration", o.duration, ctx));
+    CheckRange(o.duration, 0, 1e6, false, ctx + ": duration (s)");
+    if (o.duration > 0 && o.dt > o.duration) {
+      throw Error(ctx + ": dt = " + FormatNumber(o.dt) + " s is longer than duration = " +
+                  FormatNumber(o.duration) + " s, so no control step would run");
+    }
+    if (o.duration / o.dt > 1e9) {
+      throw Error(ctx + ": duration / dt = " + FormatNumber(o.duration / o.dt) +
+                  " control steps is more than 1e9");
+    }
     const double seed = SetOr(context, "seed", OptNumberField(L, 1, "seed", 1, ctx));
-    if (!(seed >= 0) || seed != std::floor(seed)) throw Error(ctx + ": seed must be an integer >= 0");
+    // Integers up to 2^53 are exact in a double (and in a Lua float); larger ones are not.
+    if (!(seed >= 0 && seed <= 9007199254740992.0) || seed != std::floor(seed)) {
+      throw Error(ctx + ": seed = " + FormatNumber(seed) + " must be an integer in [0, 2^53]");
+    }
     o.seed = static_cast<uint64_t>(seed);
     o.accuracy = SetOr(context, "accuracy", OptNumberField(L, 1, "accuracy", o.accuracy, ctx));
+    CheckRange(o.accuracy, 0, 1, true, ctx + ": accuracy");
     o.max_step = SetOr(context, "max_step", OptNumberField(L, 1, "max_step", o.max_step, ctx));
-    if (!(o.max_step >= 0)) throw Error(ctx + ": max_step must be >= 0 s");
+    CheckRange(o.max_step, 0, kHuge, false, ctx + ": max_step (s)");
     o.max_speed = OptNumberField(L, 1, "max_speed", o.max_speed, ctx);
+    CheckRange(o.max_speed, 0, kHuge, true, ctx + ": max_speed (rad/s)");
+    const robot::RobotOptions robot_defaults;
+    const double max_integrator_steps =
+        OptRangeField(L, 1, "max_integrator_steps", robot_defaults.max_integrator_steps, 1,
+                      kHuge, false, ctx);
+    const double max_step_wall_time = OptRangeField(
+        L, 1, "max_step_wall_time", robot_defaults.max_step_wall_time, 0, kHuge, true, ctx);
     o.integrator = OptStringField(L, 1, "integrator", o.integrator, ctx);
     if (context.sets.count("integrator")) {
       o.integrator = context.sets["integrator"];
       context.used_sets.insert("integrator");
     }
     o.gravity_W = OptVectorField(L, 1, "gravity", 3, o.gravity_W, ctx);
+    // 100 g: far beyond any experiment, and small enough that a step cannot blow up by it alone.
+    CheckRange(o.gravity_W.norm(), 0, 981, false, ctx + ": |gravity| (m/s^2)");
     o.progress = OptBoolField(L, 1, "progress", context.progress, ctx);
     const std::string stem = fs::path(context.script_path).stem().string();
     o.out_dir = OptStringField(L, 1, "out", "out/" + (stem.empty() ? "run" : stem), ctx);
@@ -91,8 +121,16 @@ int l_new(lua_State* L) {
     }
     o.script = context.script_path;
     o.parameters = context.parameters;
+    // The files this run writes must not sit beside a new run's as if they were its own.
+    if (!no_output) sim::RemoveStaleOutputs(o.out_dir);
     auto sim = std::make_shared<sim::Simulation>(o);
+    // SIGINT/SIGTERM (run_guard.h) end the run at the next control step, in whole log rows.
+    sim->Every(o.dt, [](sim::Simulation& s) {
+      if (const int signal = sim::PendingSignal())
+        s.Stop("interrupted by " + sim::SignalName(signal));
+    });
     context.sims.push_back(sim);
+    context.step_bounds[sim.get()] = {max_integrator_steps, max_step_wall_time};
     NewUserdata<SimPtr>(L, kSimType, sim);
     return 1;
   });
@@ -121,11 +159,15 @@ int l_robot(lua_State* L) {
     }
     options.friction = OptBoolField(L, 3, "friction", false, ctx);
     options.joint_limits = OptBoolField(L, 3, "joint_limits", true, ctx);
+    if (auto it = GetContext(L).step_bounds.find(sim.get()); it != GetContext(L).step_bounds.end())
+      std::tie(options.max_integrator_steps, options.max_step_wall_time) = it->second;
     if (lua_getfield(L, 3, "base") == LUA_TTABLE) options.X_WB = ReadPose(L, -1, ctx + " base");
     lua_pop(L, 1);
     if (lua_getfield(L, 3, "contact") == LUA_TTABLE) {
       contact::ContactOptions contact_options;
-      contact_options.v_slip = OptNumberField(L, -1, "v_slip", contact_options.v_slip, ctx);
+      contact_options.v_slip = OptRangeField(L, -1, "v_slip", contact_options.v_slip, 0,
+                                             std::numeric_limits<double>::max(), true,
+                                             ctx + " contact");
       contact_options.robot_material =
           ReadMaterial(L, -1, ctx + " contact", {"v_slip", "exclude"});
       if (lua_getfield(L, -1, "exclude") == LUA_TTABLE) {
@@ -166,10 +208,11 @@ int l_robot(lua_State* L) {
     if (lua_getfield(L, 3, "noise") == LUA_TTABLE) {
       CheckKeys(L, -1, {"q", "qdot", "theta", "tau_J"}, ctx + " noise");
       sim::SensorNoise noise;
-      noise.q = OptNumberField(L, -1, "q", 0, ctx + " noise");
-      noise.qdot = OptNumberField(L, -1, "qdot", 0, ctx + " noise");
-      noise.theta = OptNumberField(L, -1, "theta", 0, ctx + " noise");
-      noise.tau_J = OptNumberField(L, -1, "tau_J", 0, ctx + " noise");
+      const double kHuge = std::numeric_limits<double>::max();
+      noise.q = OptRangeField(L, -1, "q", 0, 0, kHuge, false, ctx + " noise");
+      noise.qdot = OptRangeField(L, -1, "qdot", 0, 0, kHuge, false, ctx + " noise");
+      noise.theta = OptRangeField(L, -1, "theta", 0, 0, kHuge, false, ctx + " noise");
+      noise.tau_J = OptRangeField(L, -1, "tau_J", 0, 0, kHuge, false, ctx + " noise");
       sim->SetNoise(noise);
     }
     lua_pop(L, 1);
@@ -244,7 +287,8 @@ int l_contacts(lua_State* L) {
 int l_every(lua_State* L) {
   return Guard(L, [L] {
     SimPtr& sim = CheckSim(L, 1);
-    const double period = luaL_checknumber(L, 2);
+    const double period = CheckFiniteArg(L, 2, "sim:every period");
+    CheckRange(period, 0, std::numeric_limits<double>::max(), true, "sim:every period (s)");
     luaL_checktype(L, 3, LUA_TFUNCTION);
     sim->Every(period, MakeCallback(L, 3, 1));
     return 0;
@@ -254,7 +298,7 @@ int l_every(lua_State* L) {
 int l_at(lua_State* L) {
   return Guard(L, [L] {
     SimPtr& sim = CheckSim(L, 1);
-    const double t = luaL_checknumber(L, 2);
+    const double t = CheckFiniteArg(L, 2, "sim:at time");
     luaL_checktype(L, 3, LUA_TFUNCTION);
     sim->At(t, MakeCallback(L, 3, 1));
     return 0;
@@ -273,7 +317,12 @@ int l_log(lua_State* L) {
       names.push_back(lua_tostring(L, -1));
       lua_pop(L, 1);
     }
-    const double every = OptNumberField(L, 2, "every", 0, "sim:log");
+    if (names.empty()) throw Error("sim:log: give at least one signal name");
+    for (size_t i = 0; i < names.size(); ++i)
+      for (size_t j = 0; j < i; ++j)
+        if (names[i] == names[j]) throw Error("sim:log: signal '" + names[i] + "' is named twice");
+    const double every = OptRangeField(L, 2, "every", 0, 0, std::numeric_limits<double>::max(),
+                                       false, "sim:log");
     sim->Log(names, every);
     return 0;
   });
@@ -281,7 +330,10 @@ int l_log(lua_State* L) {
 
 int l_run(lua_State* L) {
   return Guard(L, [L] {
-    CheckSim(L, 1)->Run();
+    SimPtr& sim = CheckSim(L, 1);
+    CheckNotInsideStep(L, "sim:run");
+    MarkConfigured(L, *sim);
+    sim->Run();
     return 0;
   });
 }
@@ -291,6 +343,8 @@ int l_step(lua_State* L) {
     const lua_Integer n = luaL_optinteger(L, 2, 1);
     if (n < 0) throw Error("sim:step: n must be >= 0");
     SimPtr& sim = CheckSim(L, 1);
+    CheckNotInsideStep(L, "sim:step");
+    MarkConfigured(L, *sim);
     try {
       sim->Step(n);
     } catch (const std::exception& e) {
@@ -318,7 +372,8 @@ int l_time(lua_State* L) {
 int l_record(lua_State* L) {
   return Guard(L, [L] {
     SimPtr& sim = CheckSim(L, 1);
-    sim->Record(luaL_checkstring(L, 2), luaL_checknumber(L, 3));
+    const std::string key = luaL_checkstring(L, 2);
+    sim->Record(key, CheckFiniteArg(L, 3, "sim:record '" + key + "'"));
     return 0;
   });
 }

@@ -28,7 +28,36 @@ struct ScriptContext {
   RenderRequest render;  // `clampsim render`: sim:run() renders instead (bind_render.cpp)
   std::vector<SimPtr> sims;
   std::vector<Expectation> expectations;  // clampsim.expect_* (expectations.cpp)
+  // Depth of Lua controller functions and sim callbacks running now: inside them the step is
+  // under way, so stepping, or replacing the running controller, is refused with a named error.
+  int controller_depth = 0;
+  int callback_depth = 0;
+  // Simulations whose robot state was set (set_q, set_theta) or that have stepped: before
+  // that, Simbody's state is not realized and state queries say "call robot:set_q first".
+  std::set<const sim::Simulation*> configured;
+  // clampsim.new{max_integrator_steps, max_step_wall_time}: the work bound of a control step,
+  // applied by sim:robot (robot::RobotOptions), per simulation.
+  std::map<const sim::Simulation*, std::pair<double, double>> step_bounds;
 };
+
+// Counts a nesting level of ScriptContext for the lifetime of the object (exceptions included).
+class DepthScope {
+ public:
+  explicit DepthScope(int* depth) : depth_(depth) { ++*depth_; }
+  ~DepthScope() { --*depth_; }
+  DepthScope(const DepthScope&) = delete;
+  DepthScope& operator=(const DepthScope&) = delete;
+
+ private:
+  int* depth_;
+};
+
+// Throws a named error when `what` (e.g. "sim:step") is called from inside a Lua controller
+// function or a sim:every/sim:at callback.
+void CheckNotInsideStep(lua_State* L, const std::string& what);
+// Throws "<what>: call robot:set_q first" while the simulation's state is not set.
+void CheckConfigured(lua_State* L, const sim::Simulation& sim, const std::string& what);
+void MarkConfigured(lua_State* L, const sim::Simulation& sim);
 
 ScriptContext& GetContext(lua_State* L);
 void SetContext(lua_State* L, ScriptContext* context);

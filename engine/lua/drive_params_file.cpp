@@ -53,6 +53,28 @@ void ReadJointTable(lua_State* L, const std::string& where, robot::JointDrivePar
   }
 }
 
+// The fastest motor-side mode a fixed-period run can integrate: the stiffness of the spring,
+// raised (1 + K_T)-fold by the torque loop (thesis 2.12), against the rotor inertia. Beyond this
+// the error-controlled integrator would need millions of steps per control period; the bound
+// is 300 times the Panda's fastest drive mode (about 390 rad/s with the shipped parameters).
+constexpr double kMaxDriveFrequency = 1e5;  // rad/s
+
+void CheckDriveDynamics(const std::string& where, const robot::JointDriveParams& p) {
+  const double omega = std::sqrt((1 + p.K_T) * p.K / p.B);
+  const double damping_rate = (p.D + p.K_S * p.K) / p.B;  // 1/s, the spring damper's pole
+  if (!(omega <= kMaxDriveFrequency)) {
+    throw Error(where + ": K = " + FormatNumber(p.K) + ", B = " + FormatNumber(p.B) +
+                ", K_T = " + FormatNumber(p.K_T) + " give a drive mode sqrt((1 + K_T) K / B) = " +
+                FormatNumber(omega) + " rad/s, above the " + FormatNumber(kMaxDriveFrequency) +
+                " rad/s the integrator resolves");
+  }
+  if (!(damping_rate <= kMaxDriveFrequency)) {
+    throw Error(where + ": D = " + FormatNumber(p.D) + ", K_S = " + FormatNumber(p.K_S) +
+                " give a damping rate (D + K_S K) / B = " + FormatNumber(damping_rate) +
+                " 1/s, above " + FormatNumber(kMaxDriveFrequency) + " 1/s");
+  }
+}
+
 }  // namespace
 
 robot::DriveParams LoadDriveParams(const std::string& path, const robot::RobotDescription& robot) {
@@ -99,6 +121,9 @@ robot::DriveParams LoadDriveParams(const std::string& path, const robot::RobotDe
   }
   lua_pop(L, 1);
 
+  for (int i = 0; i < robot.num_dofs(); ++i)
+    CheckDriveDynamics(path + ": joint '" + robot.movable_joint(i).name + "'", params.joints[i]);
+
   const std::string ctx = path;
   params.tau_rate_max = OptNumberField(L, -1, "tau_rate_max", params.tau_rate_max, ctx);
   params.limit_stiffness = OptNumberField(L, -1, "limit_stiffness", params.limit_stiffness, ctx);
@@ -106,7 +131,10 @@ robot::DriveParams LoadDriveParams(const std::string& path, const robot::RobotDe
       OptNumberField(L, -1, "limit_dissipation", params.limit_dissipation, ctx);
   if (!(params.tau_rate_max >= 0) || !(params.limit_stiffness > 0) ||
       !(params.limit_dissipation >= 0)) {
-    throw Error(path + ": tau_rate_max and limit_dissipation must be >= 0, limit_stiffness > 0");
+    throw Error(path + ": tau_rate_max = " + FormatNumber(params.tau_rate_max) +
+                ", limit_stiffness = " + FormatNumber(params.limit_stiffness) +
+                ", limit_dissipation = " + FormatNumber(params.limit_dissipation) +
+                ": tau_rate_max and limit_dissipation must be >= 0, limit_stiffness > 0");
   }
   return params;
 }

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 namespace clampsim::lua {
 
@@ -112,8 +113,34 @@ double OptNumberField(lua_State* L, int table, const char* key, double fallback,
       throw Error(context + ": field '" + key + "' must be a number");
     }
     v = lua_tonumber(L, -1);
+    if (!std::isfinite(v)) {
+      lua_pop(L, 1);
+      throw Error(context + ": field '" + key + "' = " + FormatNumber(v) +
+                  " must be a finite number");
+    }
   }
   lua_pop(L, 1);
+  return v;
+}
+
+double OptRangeField(lua_State* L, int table, const char* key, double fallback, double lo,
+                     double hi, bool lo_open, const std::string& context) {
+  const double v = OptNumberField(L, table, key, fallback, context);
+  CheckRange(v, lo, hi, lo_open, context + ": field '" + key + "'");
+  return v;
+}
+
+void CheckRange(double v, double lo, double hi, bool lo_open, const std::string& what) {
+  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
+  if (ok) return;
+  std::string range = std::string(lo_open ? "> " : ">= ") + FormatNumber(lo);
+  if (hi < std::numeric_limits<double>::max()) range += " and <= " + FormatNumber(hi);
+  throw Error(what + " = " + FormatNumber(v) + " must be a finite number " + range);
+}
+
+double CheckFiniteArg(lua_State* L, int index, const std::string& what) {
+  const double v = luaL_checknumber(L, index);
+  if (!std::isfinite(v)) throw Error(what + " = " + FormatNumber(v) + " must be a finite number");
   return v;
 }
 
@@ -149,7 +176,11 @@ bool OptBoolField(lua_State* L, int table, const char* key, bool fallback,
 
 Eigen::VectorXd ToVector(lua_State* L, int index, int n, const std::string& what) {
   index = lua_absindex(L, index);
-  if (lua_isnumber(L, index) && n > 0) return Eigen::VectorXd::Constant(n, lua_tonumber(L, index));
+  if (lua_isnumber(L, index) && n > 0) {
+    const double x = lua_tonumber(L, index);
+    if (!std::isfinite(x)) throw Error(what + " = " + FormatNumber(x) + " must be a finite number");
+    return Eigen::VectorXd::Constant(n, x);
+  }
   if (!lua_istable(L, index)) throw Error(what + ": expected a table of numbers");
   const int len = static_cast<int>(lua_rawlen(L, index));
   if (n >= 0 && len != n) {
@@ -165,6 +196,10 @@ Eigen::VectorXd ToVector(lua_State* L, int index, int n, const std::string& what
     }
     v(i) = lua_tonumber(L, -1);
     lua_pop(L, 1);
+    if (!std::isfinite(v(i))) {
+      throw Error(what + ": element " + std::to_string(i + 1) + " = " + FormatNumber(v(i)) +
+                  " must be a finite number");
+    }
   }
   return v;
 }

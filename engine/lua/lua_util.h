@@ -38,8 +38,16 @@ std::string FormatNumber(double v);  // "nan" for any NaN, shortest form otherwi
 void CheckKeys(lua_State* L, int table, const std::vector<std::string>& allowed,
                const std::string& context);
 bool HasField(lua_State* L, int table, const char* key);
+// A number field; absent gives fallback; NaN and infinities are errors naming the field.
 double OptNumberField(lua_State* L, int table, const char* key, double fallback,
                       const std::string& context);
+// OptNumberField within [lo, hi] (or (lo, hi] when lo_open); NaN and infinities are errors.
+double OptRangeField(lua_State* L, int table, const char* key, double fallback, double lo,
+                     double hi, bool lo_open, const std::string& context);
+// Throws "<what> = <v> must be a finite number >= lo ..." unless v is finite and in range.
+void CheckRange(double v, double lo, double hi, bool lo_open, const std::string& what);
+// luaL_checknumber that also rejects NaN and infinities.
+double CheckFiniteArg(lua_State* L, int index, const std::string& what);
 std::string OptStringField(lua_State* L, int table, const char* key, const std::string& fallback,
                            const std::string& context);
 bool OptBoolField(lua_State* L, int table, const char* key, bool fallback,

@@ -77,6 +77,27 @@ void SetContext(lua_State* L, ScriptContext* context) {
   lua_rawsetp(L, LUA_REGISTRYINDEX, &kContextKey);
 }
 
+void CheckNotInsideStep(lua_State* L, const std::string& what) {
+  const ScriptContext& context = GetContext(L);
+  if (context.controller_depth > 0) {
+    throw Error(what + ": not allowed inside a Lua controller function (it runs in the middle "
+                "of a control step); call it from the script or from sim:every / sim:at");
+  }
+  if (context.callback_depth > 0 && what.rfind("sim:", 0) == 0) {
+    throw Error(what + ": not allowed inside a sim:every / sim:at callback (the run is already "
+                "stepping); use sim:stop() to end the run early");
+  }
+}
+
+void CheckConfigured(lua_State* L, const sim::Simulation& sim, const std::string& what) {
+  if (GetContext(L).configured.count(&sim) || sim.step_count() > 0) return;
+  throw Error(what + ": the robot's state is not set yet: call robot:set_q first");
+}
+
+void MarkConfigured(lua_State* L, const sim::Simulation& sim) {
+  GetContext(L).configured.insert(&sim);
+}
+
 std::string ResolvePath(lua_State* L, const std::string& path) {
   namespace fs = std::filesystem;
   if (path.empty() || fs::path(path).is_absolute() || fs::exists(path)) return path;

@@ -2,17 +2,33 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "lua/bindings.h"
 #include "lua/lua_util.h"
 
 namespace clampsim::lua {
+namespace {
+
+// The largest coordinate or shape size a scene may hold, m: far beyond a robot cell, and small
+// enough that the collision world keeps its precision.
+constexpr double kMaxExtent = 1000;
+
+// A shape dimension: finite, > 0, at most kMaxExtent.
+double Size(double v, const std::string& what) {
+  CheckRange(v, 0, kMaxExtent, true, what + " (m)");
+  return v;
+}
+
+}  // namespace
 
 // {xyz = {x, y, z}, rpy = {roll, pitch, yaw}} (fixed-axis X-Y-Z, as URDF) on top of the stack.
 Eigen::Isometry3d ReadPose(lua_State* L, int index, const std::string& ctx) {
   CheckKeys(L, index, {"xyz", "rpy"}, ctx);
   const Eigen::Vector3d xyz = OptVectorField(L, index, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
   const Eigen::Vector3d rpy = OptVectorField(L, index, "rpy", 3, Eigen::Vector3d::Zero(), ctx);
+  for (int k = 0; k < 3; ++k)  // ToVector checked finiteness; a scene spans metres, not more
+    CheckRange(xyz(k), -kMaxExtent, kMaxExtent, false, ctx + ": xyz[" + std::to_string(k + 1) + "] (m)");
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = xyz;
   X.linear() = RotationFromRpy(rpy);
@@ -45,21 +61,24 @@ contact::Shape ReadShape(lua_State* L, int index, const std::string& where) {
   int shapes = 0;
   if (HasField(L, index, "box")) {
     const Eigen::Vector3d v = OptVectorField(L, index, "box", 3, Eigen::Vector3d::Zero(), where);
-    shape = contact::Shape::Box(v.x(), v.y(), v.z());
+    shape = contact::Shape::Box(Size(v.x(), where + ": box[1]"), Size(v.y(), where + ": box[2]"),
+                                Size(v.z(), where + ": box[3]"));
     ++shapes;
   }
   if (HasField(L, index, "sphere")) {
-    shape = contact::Shape::Sphere(OptNumberField(L, index, "sphere", 0, where));
+    shape = contact::Shape::Sphere(Size(OptNumberField(L, index, "sphere", 0, where), where + ": sphere"));
     ++shapes;
   }
   if (HasField(L, index, "cylinder")) {
     const Eigen::VectorXd v = OptVectorField(L, index, "cylinder", 2, Eigen::Vector2d::Zero(), where);
-    shape = contact::Shape::Cylinder(v(0), v(1));
+    shape = contact::Shape::Cylinder(Size(v(0), where + ": cylinder radius"),
+                                     Size(v(1), where + ": cylinder length"));
     ++shapes;
   }
   if (HasField(L, index, "capsule")) {
     const Eigen::VectorXd v = OptVectorField(L, index, "capsule", 2, Eigen::Vector2d::Zero(), where);
-    shape = contact::Shape::Capsule(v(0), v(1));
+    shape = contact::Shape::Capsule(Size(v(0), where + ": capsule radius"),
+                                    Size(v(1), where + ": capsule length"));
     ++shapes;
   }
   if (OptBoolField(L, index, "plane", false, where)) {
@@ -119,9 +138,10 @@ scene::BodyPartDatabase LoadBodyPartDatabase(lua_State* L, const std::string& pa
     CheckKeys(L, -1, {"name", "F_qs", "k_eff", "m_eff", "source"}, where);
     scene::IsoRegion r;
     r.name = OptStringField(L, -1, "name", "", where);
-    r.F_qs = OptNumberField(L, -1, "F_qs", 0, where);
-    r.k_eff = OptNumberField(L, -1, "k_eff", 0, where);
-    r.m_eff = OptNumberField(L, -1, "m_eff", 0, where);
+    const double kHuge = std::numeric_limits<double>::max();
+    r.F_qs = OptRangeField(L, -1, "F_qs", 0, 0, kHuge, true, where);
+    r.k_eff = OptRangeField(L, -1, "k_eff", 0, 0, kHuge, true, where);
+    r.m_eff = OptRangeField(L, -1, "m_eff", 0, 0, kHuge, true, where);
     r.source = OptStringField(L, -1, "source", "", where);
     regions.push_back(r);
     lua_pop(L, 1);
@@ -137,9 +157,10 @@ scene::BodyPartDatabase LoadBodyPartDatabase(lua_State* L, const std::string& pa
               where);
     scene::BodyPartItem item;
     item.name = OptStringField(L, -1, "name", "", where);
-    item.size_min = OptNumberField(L, -1, "size_min", 0, where);
-    item.size_max = OptNumberField(L, -1, "size_max", 0, where);
-    item.f_max = OptNumberField(L, -1, "f_max", 0, where);
+    const double kHuge = std::numeric_limits<double>::max();
+    item.size_min = OptRangeField(L, -1, "size_min", 0, 0, kHuge, false, where);
+    item.size_max = OptRangeField(L, -1, "size_max", 0, 0, kHuge, false, where);
+    item.f_max = OptRangeField(L, -1, "f_max", 0, 0, kHuge, false, where);
     item.region = OptStringField(L, -1, "region", "", where);
     item.source = OptStringField(L, -1, "source", "", where);
     item.shape = ReadShape(L, -1, where + " '" + item.name + "'");

@@ -1,12 +1,93 @@
 #include "lua/script.h"
 
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 
 #include "lua/bindings.h"
 #include "lua/lua_util.h"
+#include "sim/run_guard.h"
 
 namespace clampsim::lua {
+namespace {
+
+// Lua code checks for an interrupt signal every this many instructions: a script looping in
+// Lua (between or around runs) stops within milliseconds.
+constexpr int kHookInstructions = 10000;
+
+void InterruptHook(lua_State* L, lua_Debug*) {
+  if (const int signal = sim::PendingSignal())
+    luaL_error(L, "interrupted by %s", sim::SignalName(signal).c_str());
+}
+
+// The true end of each of the script's simulations, once the script is over: a summary must
+// never say "completed" for a run the script failed after, was interrupted in, or left by
+// os.exit, and an ISO/TS 15066 verdict of a run that did not reach its end is incomplete.
+void FinishSimulations(const ScriptContext& context, const std::string& failure, int signal,
+                       int exit_code) {
+  for (const SimPtr& sim : context.sims) {
+    const sim::RunStatus before = sim->status();
+    const bool ran_to_end =
+        before == sim::RunStatus::kCompleted || before == sim::RunStatus::kStopped;
+    if (signal || exit_code >= 0) {
+      sim->Finish(sim::RunStatus::kStopped, "the script ended early");
+    } else if (!failure.empty()) {
+      sim->Finish(sim::RunStatus::kError, failure);
+    } else {
+      const bool stepped = sim->step_count() > 0;
+      sim->Finish(stepped ? sim::RunStatus::kCompleted : sim::RunStatus::kNotRun,
+                  stepped ? "stepped by the script (sim:step)" : "the script never ran it");
+    }
+    const std::string& dir = sim->options().out_dir;
+    sim::RunEnd end;
+    if (signal) {
+      end.status = "interrupted";
+      end.reason = "interrupted by " + sim::SignalName(signal) + " at t = " +
+                   FormatNumber(sim->time()) + " s";
+      end.signal = signal;
+    } else if (exit_code >= 0) {
+      end.status = "exited";
+      end.reason = "the script called os.exit(" + std::to_string(exit_code) + ") at t = " +
+                   FormatNumber(sim->time()) + " s";
+      end.exit_code = exit_code;
+    } else if (before == sim::RunStatus::kDiverged ||
+               (before == sim::RunStatus::kError &&
+                sim->stop_reason().find("simulation diverged at t = ") != std::string::npos)) {
+      // Diverged in the run (a control step over its work bound, robot::StepBudgetError,
+      // reaches the simulation as an error).
+      end.status = "diverged";
+      end.reason = sim->stop_reason();
+    } else if (!failure.empty()) {
+      end.status = "error";
+      end.reason = ran_to_end ? "the script failed after this run: " + failure
+                              : before == sim::RunStatus::kError ? sim->stop_reason() : failure;
+    } else {
+      continue;  // the summary is already true
+    }
+    sim::AmendSummary(dir, end);
+  }
+}
+
+// os.exit(code): the outputs are written first, with status "exited" and the code, then the
+// process ends with that code (as Lua's own os.exit, which would lose them).
+int l_exit(lua_State* L) {
+  int code = EXIT_SUCCESS;
+  if (lua_isboolean(L, 1))
+    code = lua_toboolean(L, 1) ? EXIT_SUCCESS : EXIT_FAILURE;
+  else if (!lua_isnoneornil(L, 1))
+    code = static_cast<int>(luaL_checkinteger(L, 1));
+  try {
+    FinishSimulations(GetContext(L), "", 0, code & 0xff);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "clampsim: error: %s\n", e.what());
+  }
+  std::fflush(stdout);
+  std::fflush(stderr);
+  std::exit(code);
+}
+
+}  // namespace
 
 ScriptOutcome RunScript(const ScriptOptions& options) {
   if (!std::ifstream(options.path)) throw Error("script '" + options.path + "' not found");
@@ -18,6 +99,7 @@ ScriptOutcome RunScript(const ScriptOptions& options) {
   context.render = options.render;
 
   std::string failure;
+  int signal = 0;
   {
     std::unique_ptr<lua_State, void (*)(lua_State*)> state(luaL_newstate(), lua_close);
     lua_State* L = state.get();
@@ -25,6 +107,11 @@ ScriptOutcome RunScript(const ScriptOptions& options) {
     SetContext(L, &context);
     luaL_requiref(L, "clampsim", OpenModule, 1);  // also the global `clampsim`
     lua_pop(L, 1);
+    lua_getglobal(L, "os");
+    lua_pushcfunction(L, l_exit);
+    lua_setfield(L, -2, "exit");
+    lua_pop(L, 1);
+    lua_sethook(L, InterruptHook, LUA_MASKCOUNT, kHookInstructions);
     if (luaL_loadfile(L, options.path.c_str()) != LUA_OK) {
       failure = RestoreChunkName(lua_tostring(L, -1), options.path);
     } else {
@@ -34,23 +121,26 @@ ScriptOutcome RunScript(const ScriptOptions& options) {
         failure = e.what();
       }
     }
+    signal = sim::PendingSignal();
     // Nothing is lost on failure: every simulation writes its summary and closes its log.
-    for (const SimPtr& sim : context.sims) {
-      if (!failure.empty()) {
-        sim->Finish(sim::RunStatus::kError, failure);
-      } else {
-        const bool stepped = sim->step_count() > 0;
-        sim->Finish(stepped ? sim::RunStatus::kCompleted : sim::RunStatus::kNotRun,
-                    stepped ? "stepped by the script (sim:step)" : "the script never ran it");
-      }
-    }
+    FinishSimulations(context, failure, signal, -1);
   }
-  if (!failure.empty()) throw Error(failure);
   ScriptOutcome outcome;
+  outcome.signal = signal;
+  if (!failure.empty() && !signal) throw Error(failure);
   for (const SimPtr& sim : context.sims) {
     outcome.out_dirs.push_back(sim->options().out_dir);
-    if (!sim->body_parts().empty())
-      outcome.iso_tables.push_back(report::FormatTable(sim->iso_report()));
+    if (!sim->body_parts().empty()) {
+      report::IsoReport report = sim->iso_report();
+      const sim::RunStatus s = sim->status();
+      if (signal || (s != sim::RunStatus::kCompleted && s != sim::RunStatus::kStopped)) {
+        report.complete = false;
+        report.incomplete_reason = signal ? "interrupted"
+                                   : s == sim::RunStatus::kDiverged ? "diverged"
+                                                                    : "not run to its end";
+      }
+      outcome.iso_tables.push_back(report::FormatTable(report));
+    }
   }
   outcome.expectations = context.expectations;
   for (const auto& [name, value] : context.sets)

@@ -32,9 +32,12 @@ struct ScriptOutcome {
   std::vector<std::string> unused_sets;     // --set names the script never read
   std::vector<Expectation> expectations;    // in the order the script made them
   std::vector<std::string> iso_tables;      // per simulation with body parts: its ISO/TS 15066 table
+  int signal = 0;  // SIGINT/SIGTERM that interrupted the script (its summaries say so), or 0
 };
 
-// Throws clampsim::Error with the script's file, line and a traceback when the script fails.
+// Throws clampsim::Error with the script's file, line and a traceback when the script fails
+// (unless an interrupt signal ended it: then outcome.signal says which). os.exit(code) writes
+// every simulation's outputs (status "exited") and ends the process with the code.
 ScriptOutcome RunScript(const ScriptOptions& options);
 
 }  // namespace clampsim::lua

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <memory>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "render/renderer.h"
 
@@ -15,13 +16,10 @@ namespace {
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
-}  // namespace
 
-void WritePng(const Image& image, const std::string& path) {
-  if (image.width <= 0 || image.height <= 0 ||
-      image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3)
-    throw Error("png: image '" + path + "' has an inconsistent size");
-  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "wb"));
+// Encodes the image into `file`; `path` names the target in messages.
+void EncodePng(const Image& image, const std::string& file, const std::string& path) {
+  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(file.c_str(), "wb"));
   if (!f) throw Error("png: cannot write '" + path + "'");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -43,6 +41,24 @@ void WritePng(const Image& image, const std::string& path) {
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   if (std::fflush(f.get()) != 0) throw Error("png: failed writing '" + path + "'");
+}
+
+}  // namespace
+
+void WritePng(const Image& image, const std::string& path) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3)
+    throw Error("png: image '" + path + "' has an inconsistent size");
+  // Through a temporary file: a failed write never leaves a broken PNG or removes an old one.
+  CreateParentFolder(path, "png");
+  const std::string temporary = TemporaryPathFor(path);
+  try {
+    EncodePng(image, temporary, path);
+  } catch (...) {
+    std::remove(temporary.c_str());
+    throw;
+  }
+  CommitTemporary(temporary, path, "png");
 }
 
 Image ReadPng(const std::string& path) {

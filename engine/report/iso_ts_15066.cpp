@@ -119,12 +119,21 @@ IsoReport IsoMonitor::Report(double t_end) const {
   return report;
 }
 
+std::string OverallVerdict(const IsoReport& report) {
+  if (!report.complete) return "incomplete (" + report.incomplete_reason + ")";
+  if (report.contacts.empty()) return "no contact";
+  return report.pass ? "pass" : "fail";
+}
+
 nlohmann::ordered_json ToJson(const IsoReport& report) {
   nlohmann::ordered_json j;
   j["standard"] = "ISO/TS 15066:2016, clause 5.5.5 and Annex A";
   j["transient_window_s"] = kTransientWindow;
   j["transient_factor"] = kTransientFactor;
-  j["pass"] = report.pass;
+  // A run without contact, or one that did not finish, proves nothing: no "pass" for them.
+  j["verdict"] = OverallVerdict(report);
+  j["complete"] = report.complete;
+  j["pass"] = report.pass && report.complete && !report.contacts.empty();
   nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
   for (const ContactEpisode& e : report.contacts) {
     nlohmann::ordered_json c;
@@ -170,7 +179,9 @@ std::string FormatTable(const IsoReport& report, size_t max_rows) {
   char line[512];
   out << "ISO/TS 15066 (clause 5.5.5, Annex A): " << report.contacts.size()
       << (report.contacts.size() == 1 ? " contact, " : " contacts, ")
-      << (report.pass ? "PASS" : "FAIL") << "\n";
+      << (report.contacts.empty() || !report.complete ? OverallVerdict(report)
+                                                      : report.pass ? "PASS" : "FAIL")
+      << "\n";
   if (report.contacts.empty()) return out.str();
   std::snprintf(line, sizeof line, "  %-12s %-22s %8s %8s  %8s %-21s %-21s %-14s %s\n", "part",
                 "region", "t_start", "dur s", "peak N", "transient N/limit", "quasi-st. N/limit",

@@ -66,7 +66,14 @@ ContactEpisode EvaluateEpisode(const std::string& body_part, const IsoLimits& li
 struct IsoReport {
   std::vector<ContactEpisode> contacts;  // in order of their start
   bool pass = true;
+  // False when the run did not reach its end (diverged, error, interrupted): the contacts it
+  // would have had are unknown, so the verdict is "incomplete", never a pass.
+  bool complete = true;
+  std::string incomplete_reason;  // the run's status when !complete
 };
+
+// "no contact", "pass", "fail" or "incomplete (<status>)": the one-word verdict of a report.
+std::string OverallVerdict(const IsoReport& report);
 
 // Splits each body part's samples into episodes while a run steps. A part touches at a
 // sample when any robot link touches it.

@@ -1,6 +1,8 @@
 #include "robot/robot.h"
 
 #include <algorithm>
+#include <charconv>
+#include <chrono>
 #include <cmath>
 
 #include <Simbody.h>
@@ -13,6 +15,13 @@ namespace {
 
 // Gaz et al. 2019 friction torque, zero at rest (panda.md):
 // tau_f = A / (1 + exp(-alpha (qdot + phi))) - A / (1 + exp(-alpha phi)).
+// Shortest round-trip form of a number, for messages.
+std::string Num(double v) {
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, r.ptr);
+}
+
 double GazFriction(const JointDriveParams& p, double qdot) {
   return p.friction_A / (1 + std::exp(-p.friction_alpha * (qdot + p.friction_phi))) -
          p.friction_A / (1 + std::exp(-p.friction_alpha * p.friction_phi));
@@ -102,9 +111,60 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
     return 0;
   }
 
+  // A new control step starts at time t: its work bound starts from zero.
+  void StartControlStep(double t) const {
+    evaluations_ = 0;
+    step_time_ = t;
+    step_start_ = std::chrono::steady_clock::now();
+  }
+
+  // Counts one evaluation against the control step's bound; throws StepBudgetError (naming the
+  // time, the work done and the fastest-changing state) once the step exceeds it.
+  void CountEvaluation(const SimTK::State& s) const {
+    ++evaluations_;
+    const double max_evaluations = kEvaluationsPerStep * options_.max_integrator_steps;
+    std::string what;
+    if (evaluations_ > max_evaluations) {
+      what = "the control step needed more than " + Num(options_.max_integrator_steps) +
+             " integrator steps (" + Num(static_cast<double>(evaluations_)) +
+             " force evaluations)";
+    } else if ((evaluations_ & 63) == 0) {
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start_).count();
+      if (wall > options_.max_step_wall_time) {
+        what = "the control step took more than " + Num(options_.max_step_wall_time) +
+               " s of wall time (" + Num(static_cast<double>(evaluations_)) +
+               " force evaluations, about " +
+               Num(std::ceil(static_cast<double>(evaluations_) / kEvaluationsPerStep)) +
+               " integrator steps)";
+      }
+    }
+    if (what.empty()) return;
+    // The fastest-changing state: the largest link or rotor rate.
+    std::string fastest = "none";
+    double rate = -1;
+    for (int i = 0; i < n_; ++i) {
+      const double qdot = std::abs(links_[i].getOneU(s, 0));
+      if (!(qdot <= rate)) {
+        rate = qdot;
+        fastest = "qdot." + std::to_string(i + 1);
+      }
+      const double thetadot = flexible() ? std::abs(ThetaDot(s, i)) : 0.0;
+      if (flexible() && !(thetadot <= rate)) {
+        rate = thetadot;
+        fastest = "thetadot." + std::to_string(i + 1);
+      }
+    }
+    throw StepBudgetError("simulation diverged at t = " + Num(step_time_) + " s: " + what +
+                          " (integrated to t = " + Num(s.getTime()) +
+                          " s); fastest-changing state: " + fastest + " = " + Num(rate) +
+                          " rad/s (bounds: max_integrator_steps, max_step_wall_time)");
+  }
+
   // (q, u, z, tau_d) => link mobility forces
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
+    CountEvaluation(s);
     const SimTK::Vector& tau_d = GetTauD(s);
     for (int i = 0; i < n_; ++i) {
       const double q = links_[i].getOneQ(s, 0), qdot = links_[i].getOneU(s, 0);
@@ -158,6 +218,10 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
   std::vector<double> q_min_, q_max_;
   mutable SimTK::DiscreteVariableIndex tau_d_index_;
   mutable SimTK::ZIndex z_index_;
+  // The work bound of the current control step (StartControlStep, CountEvaluation).
+  mutable int64_t evaluations_ = 0;
+  mutable double step_time_ = 0;
+  mutable std::chrono::steady_clock::time_point step_start_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace
@@ -204,6 +268,13 @@ Robot::Robot(const RobotDescription& robot, const DriveParams& drive, const Robo
                 " give " + std::to_string(drive.joints.size()) + " joints, robot '" +
                 robot.name + "' has " + std::to_string(n));
   }
+  // A NaN, zero or negative bound must not switch the divergence check off.
+  if (!(options.max_integrator_steps >= 1) || !std::isfinite(options.max_integrator_steps))
+    throw Error("max_integrator_steps = " + Num(options.max_integrator_steps) +
+                " must be a finite number >= 1");
+  if (!(options.max_step_wall_time > 0) || !std::isfinite(options.max_step_wall_time))
+    throw Error("max_step_wall_time = " + Num(options.max_step_wall_time) +
+                " s must be a finite number > 0");
   impl_->robot = robot;
   impl_->drive = drive;
   impl_->options = options;
@@ -296,6 +367,8 @@ void Robot::SetCommandedTorque(SimTK::State* s, const Eigen::VectorXd& tau_d) co
   impl_->CheckSize(tau_d, "tau_d");
   SimTK::Vector& v = impl_->drive_force->UpdTauD(s);
   for (int i = 0; i < num_dofs(); ++i) v[i] = tau_d(i);
+  // The simulation commands a torque once per control step, before integrating it.
+  impl_->drive_force->StartControlStep(s->getTime());
 }
 
 double Robot::CalcMechanicalEnergy(const SimTK::State& s) const {

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "common/error.h"
 #include "robot/drive_params.h"
 #include "robot/robot_description.h"
 
@@ -34,6 +35,21 @@ struct RobotOptions {
   bool friction = false;           // Gaz et al. joint friction in the plant
   bool joint_limits = true;        // compliant stops at the URDF limits
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // base pose in the world
+  // Work bound of one control step (from one SetCommandedTorque to the next): a step needing
+  // more integrator steps, or more wall time, ends the run as diverged instead of hanging.
+  // Counted as drive-force evaluations, kEvaluationsPerStep per integrator step (the most any
+  // offered Runge-Kutta method takes, RungeKuttaFeldberg's 6 stages).
+  double max_integrator_steps = 1e5;
+  double max_step_wall_time = 2;  // s
+};
+
+constexpr int kEvaluationsPerStep = 6;
+
+// The error a control step that exceeds its work bound throws; its message starts with
+// "simulation diverged at t = ".
+class StepBudgetError : public Error {
+ public:
+  using Error::Error;
 };
 
 class Robot {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <functional>
 
 #include <Eigen/Eigenvalues>
@@ -36,6 +37,40 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
                                   pose.rotation.z).normalized().toRotationMatrix();
   X.translation() << pose.position.x, pose.position.y, pose.position.z;
   return X;
+}
+
+// A URDF number must be finite (urdfdom accepts "nan" and "inf"); `what` names the element.
+void CheckFinite(const std::string& path, const std::string& what, double v) {
+  if (!std::isfinite(v)) {
+    std::ostringstream msg;
+    msg << "URDF '" << path << "': " << what << " = " << v << " is not a finite number";
+    throw Error(msg.str());
+  }
+}
+
+// Neither NaN nor a negative value may switch a check off: only +0 means "not given".
+void CheckNonNegative(const std::string& path, const std::string& what, double v) {
+  CheckFinite(path, what, v);
+  if (v < 0) {
+    std::ostringstream msg;
+    msg << "URDF '" << path << "': " << what << " = " << v << " must be >= 0";
+    throw Error(msg.str());
+  }
+}
+
+void CheckPositive(const std::string& path, const std::string& what, double v) {
+  CheckFinite(path, what, v);
+  if (!(v > 0)) {
+    std::ostringstream msg;
+    msg << "URDF '" << path << "': " << what << " = " << v << " must be > 0";
+    throw Error(msg.str());
+  }
+}
+
+void CheckPose(const std::string& path, const std::string& what, const urdf::Pose& pose) {
+  const double v[] = {pose.position.x, pose.position.y, pose.position.z, pose.rotation.x,
+                      pose.rotation.y, pose.rotation.z, pose.rotation.w};
+  for (double x : v) CheckFinite(path, what + " origin", x);
 }
 
 std::string ResolveMesh(const std::string& urdf_path, const std::string& link,
@@ -117,6 +152,11 @@ RobotDescription LoadUrdf(const std::string& path) {
     out.name = link->name;
     if (link->inertial) {
       const auto& in = *link->inertial;
+      const std::string what = "link '" + link->name + "' inertial";
+      CheckPose(path, what, in.origin);
+      CheckFinite(path, what + " mass", in.mass);
+      for (double x : {in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz})
+        CheckFinite(path, what + " inertia", x);
       out.mass = in.mass;
       const Eigen::Isometry3d X_LI = ToIsometry(in.origin);
       Eigen::Matrix3d I_I;
@@ -144,6 +184,7 @@ RobotDescription LoadUrdf(const std::string& path) {
       AddGeometry(path, *link, c->geometry, c->origin, &out);
       if (!c->geometry) continue;
       CollisionShapeDescription shape;
+      CheckPose(path, "link '" + link->name + "' collision", c->origin);
       shape.X_LG = ToIsometry(c->origin);
       switch (c->geometry->type) {
         case urdf::Geometry::MESH: {
@@ -156,16 +197,21 @@ RobotDescription LoadUrdf(const std::string& path) {
           const auto& box = static_cast<const urdf::Box&>(*c->geometry);
           shape.kind = CollisionShapeDescription::Kind::kBox;
           shape.size << box.dim.x, box.dim.y, box.dim.z;
+          for (int k = 0; k < 3; ++k)
+            CheckPositive(path, "link '" + link->name + "' collision box size", shape.size(k));
           break;
         }
         case urdf::Geometry::SPHERE:
           shape.kind = CollisionShapeDescription::Kind::kSphere;
           shape.size << static_cast<const urdf::Sphere&>(*c->geometry).radius, 0, 0;
+          CheckPositive(path, "link '" + link->name + "' collision sphere radius", shape.size(0));
           break;
         case urdf::Geometry::CYLINDER: {
           const auto& cyl = static_cast<const urdf::Cylinder&>(*c->geometry);
           shape.kind = CollisionShapeDescription::Kind::kCylinder;
           shape.size << cyl.radius, cyl.length, 0;
+          CheckPositive(path, "link '" + link->name + "' collision cylinder radius", cyl.radius);
+          CheckPositive(path, "link '" + link->name + "' collision cylinder length", cyl.length);
           break;
         }
         default:
@@ -190,7 +236,12 @@ RobotDescription LoadUrdf(const std::string& path) {
                       "prismatic and fixed are)");
       }
       j.parent_link = index;
+      const std::string jwhat = "joint '" + joint->name + "'";
+      CheckPose(path, jwhat, joint->parent_to_joint_origin_transform);
       j.X_PJ = ToIsometry(joint->parent_to_joint_origin_transform);
+      CheckFinite(path, jwhat + " axis", joint->axis.x);
+      CheckFinite(path, jwhat + " axis", joint->axis.y);
+      CheckFinite(path, jwhat + " axis", joint->axis.z);
       j.axis_J << joint->axis.x, joint->axis.y, joint->axis.z;
       if (j.type != JointType::kFixed) {
         if (!(j.axis_J.norm() > 0)) {
@@ -199,6 +250,8 @@ RobotDescription LoadUrdf(const std::string& path) {
         j.axis_J.normalize();
       }
       if (joint->limits && j.type != JointType::kContinuous && j.type != JointType::kFixed) {
+        CheckFinite(path, jwhat + " limit lower", joint->limits->lower);
+        CheckFinite(path, jwhat + " limit upper", joint->limits->upper);
         j.q_min = joint->limits->lower;
         j.q_max = joint->limits->upper;
         if (!(j.q_min <= j.q_max)) {
@@ -207,10 +260,14 @@ RobotDescription LoadUrdf(const std::string& path) {
         }
       }
       if (joint->limits) {
+        CheckNonNegative(path, jwhat + " limit velocity", joint->limits->velocity);
+        CheckNonNegative(path, jwhat + " limit effort", joint->limits->effort);
         j.qdot_max = joint->limits->velocity;
         j.tau_max = joint->limits->effort;
       }
       if (joint->dynamics) {
+        CheckNonNegative(path, jwhat + " dynamics friction", joint->dynamics->friction);
+        CheckNonNegative(path, jwhat + " dynamics damping", joint->dynamics->damping);
         j.friction = joint->dynamics->friction;
         j.damping = joint->dynamics->damping;
       }

@@ -1,47 +1,82 @@
 #include "sim/csv_log.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <charconv>
 #include <cstring>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 
 namespace clampsim::sim {
+namespace {
+
+// Rows are written in whole rows, in chunks of about this many bytes: the file never ends
+// inside a row, even when the process is killed.
+constexpr size_t kChunkBytes = 1 << 16;
+
+}  // namespace
 
 CsvLog::~CsvLog() { Close(); }
 
 void CsvLog::Open(const std::string& path, const std::vector<std::string>& columns) {
   Close();
-  file_ = std::fopen(path.c_str(), "w");
+  CreateParentFolder(path, "log");
+  // Written under a temporary name and renamed by Close(): a reader never sees a partial table.
+  temporary_ = TemporaryPathFor(path);
+  file_ = std::fopen(temporary_.c_str(), "w");
   if (!file_) throw Error("cannot write log '" + path + "': " + std::strerror(errno));
+  std::setvbuf(file_, nullptr, _IONBF, 0);  // CsvLog buffers whole rows itself
   path_ = path;
   num_columns_ = columns.size();
-  std::string header;
-  for (size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
-  header += '\n';
-  std::fputs(header.c_str(), file_);
+  pending_.clear();
+  for (size_t i = 0; i < columns.size(); ++i) pending_ += (i ? "," : "") + columns[i];
+  pending_ += '\n';
 }
 
 void CsvLog::Row(const std::vector<double>& values) {
   if (!file_) return;
-  line_.clear();
   char buffer[32];
   for (size_t i = 0; i < values.size(); ++i) {
-    if (i) line_ += ',';
+    if (i) pending_ += ',';
     const auto result = std::to_chars(buffer, buffer + sizeof(buffer), values[i]);
-    line_.append(buffer, result.ptr);
+    pending_.append(buffer, result.ptr);
   }
-  line_ += '\n';
-  std::fwrite(line_.data(), 1, line_.size(), file_);
+  pending_ += '\n';
+  if (pending_.size() >= kChunkBytes) Flush();
 }
 
 void CsvLog::Flush() {
-  if (file_) std::fflush(file_);
+  if (!file_ || pending_.empty()) return;
+  // One write() of whole rows; a signal arriving meanwhile cannot split a row in the file.
+  const char* data = pending_.data();
+  size_t left = pending_.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fileno(file_), data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw Error("cannot write log '" + path_ + "': " + std::strerror(errno));
+    data += n;
+    left -= static_cast<size_t>(n);
+  }
+  pending_.clear();
 }
 
 void CsvLog::Close() {
-  if (file_) std::fclose(file_);
+  if (!file_) return;
+  std::string error;
+  try {
+    Flush();
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  std::fclose(file_);
   file_ = nullptr;
+  if (!error.empty()) {
+    std::remove(temporary_.c_str());
+    return;  // Close() runs in destructors: the loss is reported by the run's summary
+  }
+  if (std::rename(temporary_.c_str(), path_.c_str()) != 0) std::remove(temporary_.c_str());
 }
 
 }  // namespace clampsim::sim
