@@ -125,6 +125,7 @@ double OptNumberField(lua_State* L, int table, const char* key, double fallback,
 
 double OptRangeField(lua_State* L, int table, const char* key, double fallback, double lo,
                      double hi, bool lo_open, const std::string& context) {
+  if (!HasField(L, table, key)) return fallback;  // a default may be "no limit" (infinite)
   const double v = OptNumberField(L, table, key, fallback, context);
   CheckRange(v, lo, hi, lo_open, context + ": field '" + key + "'");
   return v;

@@ -42,6 +42,7 @@ bool HasField(lua_State* L, int table, const char* key);
 double OptNumberField(lua_State* L, int table, const char* key, double fallback,
                       const std::string& context);
 // OptNumberField within [lo, hi] (or (lo, hi] when lo_open); NaN and infinities are errors.
+// An absent field gives the fallback unchecked.
 double OptRangeField(lua_State* L, int table, const char* key, double fallback, double lo,
                      double hi, bool lo_open, const std::string& context);
 // Throws "<what> = <v> must be a finite number >= lo ..." unless v is finite and in range.

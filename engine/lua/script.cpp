@@ -21,6 +21,13 @@ void InterruptHook(lua_State* L, lua_Debug*) {
     luaL_error(L, "interrupted by %s", sim::SignalName(signal).c_str());
 }
 
+// A control step over its work bound (robot::StepBudgetError) reaches the script as
+// Simbody's integrator failure; the robot keeps the cause.
+const std::string& BudgetFailure(const sim::Simulation& sim) {
+  static const std::string none;
+  return sim.has_robot() ? sim.robot().step_budget_failure() : none;
+}
+
 // The true end of each of the script's simulations, once the script is over: a summary must
 // never say "completed" for a run the script failed after, was interrupted in, or left by
 // os.exit, and an ISO/TS 15066 verdict of a run that did not reach its end is incomplete.
@@ -51,11 +58,11 @@ void FinishSimulations(const ScriptContext& context, const std::string& failure,
       end.reason = "the script called os.exit(" + std::to_string(exit_code) + ") at t = " +
                    FormatNumber(sim->time()) + " s";
       end.exit_code = exit_code;
-    } else if (before == sim::RunStatus::kDiverged ||
-               (before == sim::RunStatus::kError &&
-                sim->stop_reason().find("simulation diverged at t = ") != std::string::npos)) {
-      // Diverged in the run (a control step over its work bound, robot::StepBudgetError,
-      // reaches the simulation as an error).
+    } else if (!BudgetFailure(*sim).empty()) {
+      // A control step over its work bound reaches the simulation as an integrator error.
+      end.status = "diverged";
+      end.reason = BudgetFailure(*sim);
+    } else if (before == sim::RunStatus::kDiverged) {
       end.status = "diverged";
       end.reason = sim->stop_reason();
     } else if (!failure.empty()) {
@@ -119,6 +126,13 @@ ScriptOutcome RunScript(const ScriptOptions& options) {
         ProtectedCall(L, 0, 0);
       } catch (const std::exception& e) {
         failure = e.what();
+      }
+    }
+    for (const SimPtr& sim : context.sims) {
+      if (!failure.empty() && !BudgetFailure(*sim).empty()) {
+        const size_t traceback = failure.find("\nstack traceback:");
+        failure = BudgetFailure(*sim) +
+                  (traceback == std::string::npos ? "" : failure.substr(traceback));
       }
     }
     signal = sim::PendingSignal();

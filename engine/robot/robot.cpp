@@ -112,15 +112,29 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
   }
 
   // A new control step starts at time t: its work bound starts from zero.
-  void StartControlStep(double t) const {
+  void StartControlStep(const SimTK::State& s) const {
     evaluations_ = 0;
-    step_time_ = t;
+    step_time_ = s.getTime();
     step_start_ = std::chrono::steady_clock::now();
+    step_start_state_ = StateValues(s);
+  }
+
+  // q, qdot, theta, thetadot of every joint (theta = q in rigid mode), for the rates below.
+  std::vector<double> StateValues(const SimTK::State& s) const {
+    std::vector<double> v(4 * n_);
+    for (int i = 0; i < n_; ++i) {
+      v[i] = links_[i].getOneQ(s, 0);
+      v[n_ + i] = links_[i].getOneU(s, 0);
+      v[2 * n_ + i] = flexible() ? Theta(s, i) : v[i];
+      v[3 * n_ + i] = flexible() ? ThetaDot(s, i) : v[n_ + i];
+    }
+    return v;
   }
 
   // Counts one evaluation against the control step's bound; throws StepBudgetError (naming the
   // time, the work done and the fastest-changing state) once the step exceeds it.
   void CountEvaluation(const SimTK::State& s) const {
+    if (!budget_failure_.empty()) throw StepBudgetError(budget_failure_);  // a retried step
     ++evaluations_;
     const double max_evaluations = kEvaluationsPerStep * options_.max_integrator_steps;
     std::string what;
@@ -128,7 +142,7 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
       what = "the control step needed more than " + Num(options_.max_integrator_steps) +
              " integrator steps (" + Num(static_cast<double>(evaluations_)) +
              " force evaluations)";
-    } else if ((evaluations_ & 63) == 0) {
+    } else {
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start_).count();
       if (wall > options_.max_step_wall_time) {
@@ -140,25 +154,27 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
       }
     }
     if (what.empty()) return;
-    // The fastest-changing state: the largest link or rotor rate.
-    std::string fastest = "none";
+    // The fastest-changing state: the largest mean rate of change since the step began.
+    const std::vector<double> now = StateValues(s);
+    const double elapsed = std::max(s.getTime() - step_time_, 1e-300);
+    const char* names[] = {"q", "qdot", "theta", "thetadot"};
+    const char* units[] = {"rad/s", "rad/s^2", "rad/s", "rad/s^2"};
+    std::string fastest = "none", unit;
     double rate = -1;
-    for (int i = 0; i < n_; ++i) {
-      const double qdot = std::abs(links_[i].getOneU(s, 0));
-      if (!(qdot <= rate)) {
-        rate = qdot;
-        fastest = "qdot." + std::to_string(i + 1);
-      }
-      const double thetadot = flexible() ? std::abs(ThetaDot(s, i)) : 0.0;
-      if (flexible() && !(thetadot <= rate)) {
-        rate = thetadot;
-        fastest = "thetadot." + std::to_string(i + 1);
+    for (size_t k = 0; k < now.size() && k < step_start_state_.size(); ++k) {
+      const double r = std::abs(now[k] - step_start_state_[k]) / elapsed;
+      if (!(r <= rate)) {  // NaN counts as fastest
+        rate = r;
+        fastest = std::string(names[k / n_]) + "." + std::to_string(k % n_ + 1);
+        unit = units[k / n_];
       }
     }
-    throw StepBudgetError("simulation diverged at t = " + Num(step_time_) + " s: " + what +
+    budget_failure_ = "simulation diverged at t = " + Num(step_time_) + " s: " + what +
                           " (integrated to t = " + Num(s.getTime()) +
-                          " s); fastest-changing state: " + fastest + " = " + Num(rate) +
-                          " rad/s (bounds: max_integrator_steps, max_step_wall_time)");
+                          " s); fastest-changing state: " + fastest + ", changing at " +
+                          Num(rate) + " " + unit +
+                          " (bounds: max_integrator_steps, max_step_wall_time)";
+    throw StepBudgetError(budget_failure_);
   }
 
   // (q, u, z, tau_d) => link mobility forces
@@ -222,6 +238,13 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
   mutable int64_t evaluations_ = 0;
   mutable double step_time_ = 0;
   mutable std::chrono::steady_clock::time_point step_start_ = std::chrono::steady_clock::now();
+  mutable std::vector<double> step_start_state_;
+  // Set once a control step exceeded its bound: the integrator may retry the failed step and
+  // report its own failure instead, so the cause is kept here (Robot::step_budget_failure).
+  mutable std::string budget_failure_;
+
+ public:
+  const std::string& budget_failure() const { return budget_failure_; }
 };
 
 }  // namespace
@@ -363,12 +386,16 @@ void Robot::SetMotorState(SimTK::State* s, const Eigen::VectorXd& theta,
   for (int i = 0; i < num_dofs(); ++i) impl_->drive_force->SetRotor(s, i, theta(i), thetadot(i));
 }
 
+const std::string& Robot::step_budget_failure() const {
+  return impl_->drive_force->budget_failure();
+}
+
 void Robot::SetCommandedTorque(SimTK::State* s, const Eigen::VectorXd& tau_d) const {
   impl_->CheckSize(tau_d, "tau_d");
   SimTK::Vector& v = impl_->drive_force->UpdTauD(s);
   for (int i = 0; i < num_dofs(); ++i) v[i] = tau_d(i);
   // The simulation commands a torque once per control step, before integrating it.
-  impl_->drive_force->StartControlStep(s->getTime());
+  impl_->drive_force->StartControlStep(*s);
 }
 
 double Robot::CalcMechanicalEnergy(const SimTK::State& s) const {

@@ -86,6 +86,8 @@ class Robot {
   void SetMotorState(SimTK::State* s, const Eigen::VectorXd& theta,
                      const Eigen::VectorXd& thetadot) const;
   void SetCommandedTorque(SimTK::State* s, const Eigen::VectorXd& tau_d) const;
+  // The StepBudgetError message once a control step exceeded its work bound, else empty.
+  const std::string& step_budget_failure() const;
 
   // Kinetic energy of links and rotors plus all potential energy (springs, gravity, stops).
   double CalcMechanicalEnergy(const SimTK::State& s) const;

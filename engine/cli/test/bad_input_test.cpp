@@ -60,6 +60,9 @@ struct Case {
   std::string script;
 };
 
+// gtest prints a failing case by its name.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 // The table: "=== name" opens a case, "key: value" lines until "---", then its Lua script.
 // In scripts and args, {tmp} is the case's folder, {root} the source tree, and a line "@P"
 // the usual prelude (a 0.05 s simulation with the Panda and its home configuration `home`).
@@ -168,7 +171,8 @@ void CheckOutputs(const fs::path& dir, const std::string& what) {
       EXPECT_FALSE(nlohmann::json::parse(text, nullptr, false).is_discarded())
           << what << ": invalid JSON in " << e.path() << ":\n" << text;
     }
-    if (e.path().extension() == ".csv") {
+    // A sweep's results.csv holds text (status, messages, quoted); its JSON twin is checked.
+    if (e.path().extension() == ".csv" && name.rfind("results", 0) != 0) {
       const std::string text = ReadFile(e.path());
       ASSERT_FALSE(text.empty()) << what << ": empty CSV " << e.path();
       EXPECT_EQ(text.back(), '\n') << what << ": " << e.path() << " ends inside a row";
@@ -232,16 +236,19 @@ TEST_P(BadInput, EndsWithNamedErrorAndValidOutputs) {
   if (fs::exists(out / "summary.json")) {
     const nlohmann::json summary = nlohmann::json::parse(ReadFile(out / "summary.json"), nullptr, false);
     EXPECT_FALSE(summary.contains("stale")) << c.name << ": an earlier run's summary is left";
-    if (!c.status.empty()) EXPECT_EQ(summary.value("status", ""), c.status) << c.name;
+    if (!c.status.empty()) {
+      EXPECT_EQ(summary.value("status", ""), c.status) << c.name;
+    }
   } else {
     EXPECT_TRUE(c.status.empty()) << c.name << ": no summary.json, expected status " << c.status;
   }
-  if (c.stale) EXPECT_FALSE(fs::exists(out / "log.csv") && ReadFile(out / "log.csv") == "t\n0\n")
-      << c.name << ": an earlier run's log is left";
-  if (!c.keep.empty())
-    EXPECT_EQ(ReadFile(expand(c.keep)).substr(0, keep_text.size()) == keep_text || c.exit_code == 0,
-              true)
-        << c.name << ": the failure changed " << c.keep;
+  if (c.stale) {
+    EXPECT_FALSE(fs::exists(out / "log.csv") && ReadFile(out / "log.csv") == "t\n0\n")
+        << c.name << ": an earlier run's log is left";
+  }
+  if (!c.keep.empty() && c.exit_code != 0) {
+    EXPECT_EQ(ReadFile(expand(c.keep)), keep_text) << c.name << ": the failure changed " << c.keep;
+  }
   if (!testing::Test::HasFailure()) fs::remove_all(tmp);
 }
 
@@ -256,7 +263,8 @@ TEST(BadInputTable, HoldsAtLeast150NamedCases) {
   std::map<std::string, int> names;
   for (const Case& c : cases) {
     EXPECT_EQ(++names[c.name], 1) << "two cases named " << c.name;
-    EXPECT_FALSE(c.messages.empty() && c.exit_code != 0) << c.name << " names no message";
+    EXPECT_FALSE(c.messages.empty() && c.exit_code != 0 && c.status.empty())
+        << c.name << " names no message and no status";
   }
 }
 
