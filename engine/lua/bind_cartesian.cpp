@@ -263,8 +263,7 @@ int l_ctl_targets(lua_State* L) {
 int l_ctl_set_force_limit(lua_State* L) {
   return Guard(L, [L] {
     control::CartesianController& c = CheckCartesian(L, "controller:set_force_limit");
-    const double f_max = CheckFiniteArg(L, 2, "controller:set_force_limit f_max");
-    CheckRange(f_max, 0, std::numeric_limits<double>::max(), true, "controller:set_force_limit f_max (N)");
+    const double f_max = CheckFiniteArg(L, 2, "controller:set_force_limit f_max");  // range: below
     const bool clamping = lua_isnoneornil(L, 3) ? true : lua_toboolean(L, 3);
     c.SetForceLimit(f_max, clamping);
     return 0;

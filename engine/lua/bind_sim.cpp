@@ -328,10 +328,21 @@ int l_log(lua_State* L) {
   });
 }
 
+// Stepping a simulation whose run has ended would advance time past its summary and log.
+void CheckNotEnded(const sim::Simulation& sim, const std::string& what) {
+  const sim::RunStatus s = sim.status();
+  if (s == sim::RunStatus::kCompleted || s == sim::RunStatus::kStopped ||
+      s == sim::RunStatus::kDiverged || s == sim::RunStatus::kError) {
+    throw Error(what + ": this simulation's run has ended (its summary is written); create a "
+                "new one with clampsim.new to run again");
+  }
+}
+
 int l_run(lua_State* L) {
   return Guard(L, [L] {
     SimPtr& sim = CheckSim(L, 1);
     CheckNotInsideStep(L, "sim:run");
+    CheckNotEnded(*sim, "sim:run");
     MarkConfigured(L, *sim);
     sim->Run();
     return 0;
@@ -344,6 +355,7 @@ int l_step(lua_State* L) {
     if (n < 0) throw Error("sim:step: n must be >= 0");
     SimPtr& sim = CheckSim(L, 1);
     CheckNotInsideStep(L, "sim:step");
+    CheckNotEnded(*sim, "sim:step");
     MarkConfigured(L, *sim);
     try {
       sim->Step(n);

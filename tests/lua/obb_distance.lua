@@ -57,7 +57,7 @@ end
 local cube = box({ 0, 0, 0 }, { 1, 1, 1 })
 fails("box a (argument 1): field 'half' must hold finite numbers >= 0", clampsim.obb_distance,
       box({ 0, 0, 0 }, { 1, -1, 1 }), cube)
-fails("box b (argument 2): field 'half' must hold finite numbers >= 0", clampsim.obb_distance_exact,
+fails("box b (argument 2): field 'half': element 2 = nan must be a finite number", clampsim.obb_distance_exact,
       cube, box({ 0, 0, 0 }, { 1, 0 / 0, 1 }))
 fails("field 'rotation' must be orthonormal", clampsim.obb_distance, cube,
       box({ 0, 0, 0 }, { 1, 1, 1 }, { 1, 0.1, 0, 0, 1, 0, 0, 0, 1 }))

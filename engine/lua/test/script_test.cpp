@@ -198,7 +198,8 @@ TEST_F(ScriptTest, UnknownFieldsAndSignalsAreNamed) {
   const std::string field = Write("field.lua", "clampsim.new{ durtion = 3 }\n");
   EXPECT_EQ(RunForError(field),
             field + ":1: clampsim.new: unknown field 'durtion' (known: dt, duration, seed, out, "
-                    "integrator, accuracy, max_step, gravity, max_speed, progress)");
+                    "integrator, accuracy, max_step, gravity, max_speed, progress, "
+                    "max_integrator_steps, max_step_wall_time)");
   const std::string signal = Write("signal.lua",
                                    "local sim = clampsim.new{}\n"
                                    "sim:robot('" + kPanda + "')\n"
@@ -288,8 +289,11 @@ TEST_F(ScriptTest, ResultsOnlySimulationWritesTablesAndSummary) {
                                    "sim:write_csv('bad.csv', { 'a' }, { { 1, 2 } })\n");
   EXPECT_EQ(RunForError(script), script + ":5: sim:write_csv 'bad.csv': row 1 has 2 values for 1 columns");
   EXPECT_EQ(Slurp(dir_ / "out" / "t.csv"), "a,b\n1,2\n3,4.5\n");
+  // The script failed after the run: the summary says so, and keeps the figures.
   const nlohmann::json summary = Summary();
-  EXPECT_EQ(summary["status"], "completed");
+  EXPECT_EQ(summary["status"], "error");
+  EXPECT_NE(summary["reason"].get<std::string>().find("the script failed after this run"),
+            std::string::npos);
   EXPECT_EQ(summary["results"]["x"].get<double>(), 3);
 }
 
