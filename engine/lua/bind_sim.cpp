@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "common/atomic_file.h"
 #include "lua/bindings.h"
 #include "lua/drive_params_file.h"
 #include "lua/lua_util.h"
@@ -122,7 +123,11 @@ int l_new(lua_State* L) {
     o.script = context.script_path;
     o.parameters = context.parameters;
     // The files this run writes must not sit beside a new run's as if they were its own.
-    if (!no_output) sim::RemoveStaleOutputs(o.out_dir);
+    if (!no_output) {
+      // Created now, so that a folder that cannot be is an error naming it, here.
+      CreateParentFolder((fs::path(o.out_dir) / "summary.json").string(), ctx + ": out");
+      sim::RemoveStaleOutputs(o.out_dir);
+    }
     auto sim = std::make_shared<sim::Simulation>(o);
     // SIGINT/SIGTERM (run_guard.h) end the run at the next control step, in whole log rows.
     sim->Every(o.dt, [](sim::Simulation& s) {
@@ -161,6 +166,7 @@ int l_robot(lua_State* L) {
     options.joint_limits = OptBoolField(L, 3, "joint_limits", true, ctx);
     if (auto it = GetContext(L).step_bounds.find(sim.get()); it != GetContext(L).step_bounds.end())
       std::tie(options.max_integrator_steps, options.max_step_wall_time) = it->second;
+    options.control_period = sim->options().dt;
     if (lua_getfield(L, 3, "base") == LUA_TTABLE) options.X_WB = ReadPose(L, -1, ctx + " base");
     lua_pop(L, 1);
     if (lua_getfield(L, 3, "contact") == LUA_TTABLE) {

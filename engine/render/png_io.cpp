@@ -50,7 +50,7 @@ void WritePng(const Image& image, const std::string& path) {
       image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3)
     throw Error("png: image '" + path + "' has an inconsistent size");
   // Through a temporary file: a failed write never leaves a broken PNG or removes an old one.
-  CreateParentFolder(path, "png");
+  // The folder must exist (`clampsim render` creates its --out folder itself).
   const std::string temporary = TemporaryPathFor(path);
   try {
     EncodePng(image, temporary, path);

@@ -114,8 +114,8 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
   // A new control step starts at time t: its work bound starts from zero.
   void StartControlStep(const SimTK::State& s) const {
     evaluations_ = 0;
+    in_step_ = true;
     step_time_ = s.getTime();
-    step_start_ = std::chrono::steady_clock::now();
     step_start_state_ = StateValues(s);
   }
 
@@ -134,8 +134,12 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
   // Counts one evaluation against the control step's bound; throws StepBudgetError (naming the
   // time, the work done and the fastest-changing state) once the step exceeds it.
   void CountEvaluation(const SimTK::State& s) const {
+    if (!in_step_) return;
+    const double period = options_.control_period;
+    if (period > 0 && !(s.getTime() >= step_time_ && s.getTime() < step_time_ + period * (1 - 1e-9)))
+      return;  // between steps: sensors, logs, callbacks at t_k + dt
     if (!budget_failure_.empty()) throw StepBudgetError(budget_failure_);  // a retried step
-    ++evaluations_;
+    if (evaluations_++ == 0) step_start_ = std::chrono::steady_clock::now();
     const double max_evaluations = kEvaluationsPerStep * options_.max_integrator_steps;
     std::string what;
     if (evaluations_ > max_evaluations) {
@@ -236,6 +240,7 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
   mutable SimTK::ZIndex z_index_;
   // The work bound of the current control step (StartControlStep, CountEvaluation).
   mutable int64_t evaluations_ = 0;
+  mutable bool in_step_ = false;
   mutable double step_time_ = 0;
   mutable std::chrono::steady_clock::time_point step_start_ = std::chrono::steady_clock::now();
   mutable std::vector<double> step_start_state_;
@@ -295,6 +300,8 @@ Robot::Robot(const RobotDescription& robot, const DriveParams& drive, const Robo
   if (!(options.max_integrator_steps >= 1) || !std::isfinite(options.max_integrator_steps))
     throw Error("max_integrator_steps = " + Num(options.max_integrator_steps) +
                 " must be a finite number >= 1");
+  if (!(options.control_period >= 0) || !std::isfinite(options.control_period))
+    throw Error("control_period = " + Num(options.control_period) + " s must be >= 0");
   if (!(options.max_step_wall_time > 0) || !std::isfinite(options.max_step_wall_time))
     throw Error("max_step_wall_time = " + Num(options.max_step_wall_time) +
                 " s must be a finite number > 0");

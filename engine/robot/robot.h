@@ -41,6 +41,10 @@ struct RobotOptions {
   // offered Runge-Kutta method takes, RungeKuttaFeldberg's 6 stages).
   double max_integrator_steps = 1e5;
   double max_step_wall_time = 2;  // s
+  // The control period, s: only evaluations inside [t_k, t_k + control_period) count, and the
+  // clock starts at the first of them, so slow work between steps (callbacks, tree builds)
+  // never counts. 0: every evaluation after SetCommandedTorque counts.
+  double control_period = 0;
 };
 
 constexpr int kEvaluationsPerStep = 6;
