@@ -9,3 +9,6 @@ target_compile_definitions(clampsim PRIVATE CLAMPSIM_VERSION="${PROJECT_VERSION}
 clampsim_add_test(bad_input_test SOURCES test/bad_input_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(bad_input_test PRIVATE CLAMPSIM_EXE="$<TARGET_FILE:clampsim>")
 add_dependencies(bad_input_test clampsim)
+# A changed table rebuilds the test, so that its cases are discovered again.
+set_source_files_properties(test/bad_input_test.cpp PROPERTIES OBJECT_DEPENDS
+                            ${PROJECT_SOURCE_DIR}/tests/bad_input/cases.txt)
