@@ -20,3 +20,11 @@ else()
 endif()
 target_include_directories(clampsim_bench_mujoco PRIVATE ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(clampsim PRIVATE clampsim_bench_mujoco)
+
+# The bad-input table and the signal tests run the executable (tests/bad_input/cases.txt).
+clampsim_add_test(bad_input_test SOURCES test/bad_input_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(bad_input_test PRIVATE CLAMPSIM_EXE="$<TARGET_FILE:clampsim>")
+add_dependencies(bad_input_test clampsim)
+# A changed table rebuilds the test, so that its cases are discovered again.
+set_source_files_properties(test/bad_input_test.cpp PROPERTIES OBJECT_DEPENDS
+                            ${PROJECT_SOURCE_DIR}/tests/bad_input/cases.txt)

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "lua/script.h"
 
@@ -27,6 +28,28 @@ Json ReadJsonFile(const std::string& path) {
   } catch (const std::exception& e) {
     throw Error("'" + path + "' is not valid JSON: " + e.what());
   }
+}
+
+// A golden entry's number `field`: finite, and >= 0 unless `signed_ok`; the error names the
+// file, the key and the field.
+double GoldenNumber(const Json& entry, const char* field, double fallback, bool signed_ok,
+                    const std::string& path, const std::string& key) {
+  if (!entry.is_object())
+    throw Error("golden '" + path + "': results." + key + " must be an object {value = ...}");
+  if (!entry.contains(field)) {
+    if (std::string(field) == "value")
+      throw Error("golden '" + path + "': results." + key + " has no 'value'");
+    return fallback;
+  }
+  const Json& v = entry[field];
+  if (!v.is_number())
+    throw Error("golden '" + path + "': results." + key + "." + field + " = " + v.dump() +
+                " must be a number");
+  const double x = v.get<double>();
+  if (!std::isfinite(x) || (!signed_ok && x < 0))
+    throw Error("golden '" + path + "': results." + key + "." + field + " = " + v.dump() +
+                " must be a finite number" + (signed_ok ? "" : " >= 0"));
+  return x;
 }
 
 std::string Num(double v) {
@@ -135,14 +158,7 @@ int RunRegressionTest(const TestOptions& options) {
       for (const std::string& k : clock_keys) list += (list.empty() ? "" : ", ") + k;
       std::printf("  note: not written, they measure wall time: %s\n", list.c_str());
     }
-    const fs::path dir = fs::path(golden_path).parent_path();
-    if (!dir.empty()) fs::create_directories(dir);
-    const std::string tmp = golden_path + ".tmp";
-    {
-      std::ofstream out(tmp);
-      if (!(out << golden.dump(2) << "\n")) throw Error("cannot write '" + tmp + "'");
-    }
-    fs::rename(tmp, golden_path);
+    WriteFileAtomically(golden_path, golden.dump(2) + "\n", "golden");
     std::printf("  wrote %s (%zu values)\n", golden_path.c_str(), golden["results"].size());
   } else if (has_golden) {
     const Json golden = ReadJsonFile(golden_path);
@@ -155,8 +171,9 @@ int RunRegressionTest(const TestOptions& options) {
         continue;
       }
       ++checks;
-      const double g = entry.at("value").get<double>();
-      const double tol = entry.value("tolerance", 0.0) + entry.value("rel_tolerance", 0.0) * std::abs(g);
+      const double g = GoldenNumber(entry, "value", 0, true, golden_path, key);
+      const double tol = GoldenNumber(entry, "tolerance", 0, false, golden_path, key) +
+                         GoldenNumber(entry, "rel_tolerance", 0, false, golden_path, key) * std::abs(g);
       std::string line;
       bool pass = false;
       if (!results.contains(key) || !results[key].is_number()) {

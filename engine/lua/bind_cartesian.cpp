@@ -62,6 +62,7 @@ std::unique_ptr<control::JointController> MakeCartesianController(lua_State* L, 
   p.law = law;
   const robot::RobotDescription& d = sim.robot().description();
   const int n = d.num_dofs();
+  const double kHuge = std::numeric_limits<double>::max();
   const bool ccic = law == control::CartesianLaw::kCcic;
   const bool comparative = law == control::CartesianLaw::kComparative;
   p.link = d.GetLinkIndex(OptStringField(L, 3, mark("link"), d.links.back().name, ctx), ctx + " link");
@@ -73,37 +74,46 @@ std::unique_ptr<control::JointController> MakeCartesianController(lua_State* L, 
   p.D_rot = Vec3Field(L, 3, mark("D_rot"), p.D_rot, ctx);
   if (ccic) p.Lambda_d_rot = Vec3Field(L, 3, mark("lambda_d_rot"), p.Lambda_d_rot, ctx);
   p.nullspace = OptBoolField(L, 3, mark("nullspace"), p.nullspace, ctx);
-  p.K_null = OptNumberField(L, 3, mark("K_null"), p.K_null, ctx);
+  p.K_null = OptRangeField(L, 3, mark("K_null"), p.K_null, 0, kHuge, false, ctx);
   const std::string rest = OptStringField(L, 3, mark("rest"), "start", ctx);
   if (rest != "ik" && rest != "start")
     throw Error(ctx + ": field 'rest' must be \"ik\" or \"start\", got '" + rest + "'");
   p.rest_ik = rest == "ik";
-  p.D_null = OptNumberField(L, 3, mark("D_null"), p.D_null, ctx);
+  p.D_null = OptRangeField(L, 3, mark("D_null"), p.D_null, 0, kHuge, false, ctx);
   if (ccic) p.ideal = OptBoolField(L, 3, mark("ideal"), p.ideal, ctx);
   if (ccic || comparative) {
-    p.f_max_clamp = OptNumberField(L, 3, mark("f_max_clamp"), p.f_max_clamp, ctx);
+    p.f_max_clamp = OptRangeField(L, 3, mark("f_max_clamp"), p.f_max_clamp, 0, kHuge, false, ctx);
     p.zone_f_max = OptBoolField(L, 3, mark("zone_f_max"), p.zone_f_max, ctx);
-    p.f_max_free = OptNumberField(L, 3, mark("f_max_free"), p.f_max_free, ctx);
-    p.v_quasi_static = OptNumberField(L, 3, mark("v_quasi_static"), p.v_quasi_static, ctx);
+    p.f_max_free = OptRangeField(L, 3, mark("f_max_free"), p.f_max_free, 0, kHuge, false, ctx);
+    p.v_quasi_static = OptRangeField(L, 3, mark("v_quasi_static"), p.v_quasi_static, 0, kHuge, false, ctx);
     p.stiff_free = OptBoolField(L, 3, mark("stiff_free"), p.stiff_free, ctx);
   }
-  if (!comparative) p.v_max_free = OptNumberField(L, 3, mark("v_max"), p.v_max_free, ctx);
-  p.contact_threshold = OptNumberField(L, 3, mark("contact_threshold"), p.contact_threshold, ctx);
+  if (!comparative) p.v_max_free = OptRangeField(L, 3, mark("v_max"), p.v_max_free, 0, kHuge, false, ctx);
+  p.contact_threshold = OptRangeField(L, 3, mark("contact_threshold"), p.contact_threshold, 0, kHuge, false, ctx);
   p.contact_release =
-      OptNumberField(L, 3, mark("contact_release"), p.contact_threshold / 2, ctx);
+      OptRangeField(L, 3, mark("contact_release"), p.contact_threshold / 2, 0, kHuge, false, ctx);
   if (ccic) {
-    p.g_u = OptNumberField(L, 3, mark("g_u"), p.g_u, ctx);
-    p.filter_tau = OptNumberField(L, 3, mark("filter_tau"), p.filter_tau, ctx);
+    p.g_u = OptRangeField(L, 3, mark("g_u"), p.g_u, 0, kHuge, false, ctx);
+    p.filter_tau = OptRangeField(L, 3, mark("filter_tau"), p.filter_tau, 0, kHuge, false, ctx);
     p.stability = OptBoolField(L, 3, mark("stability"), p.stability, ctx);
   }
   if (comparative) {
-    p.v_max_dynamic = OptNumberField(L, 3, mark("v_max_dynamic"), p.v_max_dynamic, ctx);
+    p.v_max_dynamic = OptRangeField(L, 3, mark("v_max_dynamic"), p.v_max_dynamic, 0, kHuge, false, ctx);
     p.split_free = OptBoolField(L, 3, mark("split_free"), p.split_free, ctx);
   }
   p.observer_gain = OptVectorField(L, 3, mark("observer_gain"), n, Eigen::VectorXd::Constant(n, 100.0), ctx);
-  p.lambda_damping = OptNumberField(L, 3, mark("lambda_damping"), p.lambda_damping, ctx);
-  p.jc_damping = OptNumberField(L, 3, mark("jc_damping"), p.jc_damping, ctx);
+  for (int i = 0; i < n; ++i)
+    CheckRange(p.observer_gain(i), 0, kHuge, true, ctx + ": observer_gain[" + std::to_string(i + 1) + "]");
+  const std::pair<const char*, const Eigen::Vector3d*> gains[] = {
+      {"K", &p.K}, {"D", &p.D}, {"lambda_d", &p.Lambda_d}, {"K_rot", &p.K_rot},
+      {"D_rot", &p.D_rot}, {"lambda_d_rot", &p.Lambda_d_rot}};
+  for (const auto& [key, g] : gains)
+    for (int i = 0; i < 3; ++i)
+      CheckRange((*g)(i), 0, kHuge, false, ctx + ": " + key + "[" + std::to_string(i + 1) + "]");
+  p.lambda_damping = OptRangeField(L, 3, mark("lambda_damping"), p.lambda_damping, 0, kHuge, false, ctx);
+  p.jc_damping = OptRangeField(L, 3, mark("jc_damping"), p.jc_damping, 0, kHuge, false, ctx);
   p.dt = sim.options().dt;
+  CheckConfigured(L, sim, ctx);
   auto controller = std::make_unique<control::CartesianController>(p, sim.model(), sim.q());
 
   // Where the contact is (control/contact_point.h): a method name, or a fixed point
@@ -165,6 +175,7 @@ int l_ctl_targets(lua_State* L) {
       CheckKeys(L, 3, {"loop"}, ctx);
       loop = OptBoolField(L, 3, "loop", false, ctx);
     }
+    CheckConfigured(L, sim, ctx);
     const Eigen::Isometry3d X_WL = sim.model().CalcLinkPose(c.params().link, sim.q());
     std::vector<control::CartesianTarget> targets;
     const int count = static_cast<int>(lua_rawlen(L, 2));
@@ -205,7 +216,7 @@ int l_ctl_set_force_limit(lua_State* L) {
       throw Error("controller:set_force_limit: this run has a clamp monitor, which sets the force "
                   "limit every step (its zones' f_max, or the controller's f_max_clamp); set "
                   "f_max_clamp or the zones instead, or run without sim:clamp_monitor");
-    const double f_max = luaL_checknumber(L, 2);
+    const double f_max = CheckFiniteArg(L, 2, "controller:set_force_limit f_max");  // range: below
     const bool clamping = lua_isnoneornil(L, 3) ? true : lua_toboolean(L, 3);
     c.SetForceLimit(f_max, clamping);
     return 0;

@@ -1,6 +1,8 @@
 #include "robot/robot.h"
 
 #include <algorithm>
+#include <charconv>
+#include <chrono>
 #include <cmath>
 
 #include <Simbody.h>
@@ -13,6 +15,13 @@ namespace {
 
 // Gaz et al. 2019 friction torque, zero at rest (panda.md):
 // tau_f = A / (1 + exp(-alpha (qdot + phi))) - A / (1 + exp(-alpha phi)).
+// Shortest round-trip form of a number, for messages.
+std::string Num(double v) {
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, r.ptr);
+}
+
 double GazFriction(const JointDriveParams& p, double qdot) {
   return p.friction_A / (1 + std::exp(-p.friction_alpha * (qdot + p.friction_phi))) -
          p.friction_A / (1 + std::exp(-p.friction_alpha * p.friction_phi));
@@ -102,9 +111,80 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
     return 0;
   }
 
+  // A new control step starts at time t: its work bound starts from zero.
+  void StartControlStep(const SimTK::State& s) const {
+    evaluations_ = 0;
+    in_step_ = true;
+    step_time_ = s.getTime();
+    step_start_state_ = StateValues(s);
+  }
+
+  // q, qdot, theta, thetadot of every joint (theta = q in rigid mode), for the rates below.
+  std::vector<double> StateValues(const SimTK::State& s) const {
+    std::vector<double> v(4 * n_);
+    for (int i = 0; i < n_; ++i) {
+      v[i] = links_[i].getOneQ(s, 0);
+      v[n_ + i] = links_[i].getOneU(s, 0);
+      v[2 * n_ + i] = flexible() ? Theta(s, i) : v[i];
+      v[3 * n_ + i] = flexible() ? ThetaDot(s, i) : v[n_ + i];
+    }
+    return v;
+  }
+
+  // Counts one evaluation against the control step's bound; throws StepBudgetError (naming the
+  // time, the work done and the fastest-changing state) once the step exceeds it.
+  void CountEvaluation(const SimTK::State& s) const {
+    if (!in_step_) return;
+    const double period = options_.control_period;
+    if (period > 0 && !(s.getTime() >= step_time_ && s.getTime() < step_time_ + period * (1 - 1e-9)))
+      return;  // between steps: sensors, logs, callbacks at t_k + dt
+    if (!budget_failure_.empty()) throw StepBudgetError(budget_failure_);  // a retried step
+    if (evaluations_++ == 0) step_start_ = std::chrono::steady_clock::now();
+    const double max_evaluations = kEvaluationsPerStep * options_.max_integrator_steps;
+    std::string what;
+    if (evaluations_ > max_evaluations) {
+      what = "the control step needed more than " + Num(options_.max_integrator_steps) +
+             " integrator steps (" + Num(static_cast<double>(evaluations_)) +
+             " force evaluations)";
+    } else {
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start_).count();
+      if (wall > options_.max_step_wall_time) {
+        what = "the control step took more than " + Num(options_.max_step_wall_time) +
+               " s of wall time (" + Num(static_cast<double>(evaluations_)) +
+               " force evaluations, about " +
+               Num(std::ceil(static_cast<double>(evaluations_) / kEvaluationsPerStep)) +
+               " integrator steps)";
+      }
+    }
+    if (what.empty()) return;
+    // The fastest-changing state: the largest mean rate of change since the step began.
+    const std::vector<double> now = StateValues(s);
+    const double elapsed = std::max(s.getTime() - step_time_, 1e-300);
+    const char* names[] = {"q", "qdot", "theta", "thetadot"};
+    const char* units[] = {"rad/s", "rad/s^2", "rad/s", "rad/s^2"};
+    std::string fastest = "none", unit;
+    double rate = -1;
+    for (size_t k = 0; k < now.size() && k < step_start_state_.size(); ++k) {
+      const double r = std::abs(now[k] - step_start_state_[k]) / elapsed;
+      if (!(r <= rate)) {  // NaN counts as fastest
+        rate = r;
+        fastest = std::string(names[k / n_]) + "." + std::to_string(k % n_ + 1);
+        unit = units[k / n_];
+      }
+    }
+    budget_failure_ = "simulation diverged at t = " + Num(step_time_) + " s: " + what +
+                          " (integrated to t = " + Num(s.getTime()) +
+                          " s); fastest-changing state: " + fastest + ", changing at " +
+                          Num(rate) + " " + unit +
+                          " (bounds: max_integrator_steps, max_step_wall_time)";
+    throw StepBudgetError(budget_failure_);
+  }
+
   // (q, u, z, tau_d) => link mobility forces
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
+    CountEvaluation(s);
     const SimTK::Vector& tau_d = GetTauD(s);
     for (int i = 0; i < n_; ++i) {
       const double q = links_[i].getOneQ(s, 0), qdot = links_[i].getOneU(s, 0);
@@ -158,6 +238,18 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
   std::vector<double> q_min_, q_max_;
   mutable SimTK::DiscreteVariableIndex tau_d_index_;
   mutable SimTK::ZIndex z_index_;
+  // The work bound of the current control step (StartControlStep, CountEvaluation).
+  mutable int64_t evaluations_ = 0;
+  mutable bool in_step_ = false;
+  mutable double step_time_ = 0;
+  mutable std::chrono::steady_clock::time_point step_start_ = std::chrono::steady_clock::now();
+  mutable std::vector<double> step_start_state_;
+  // Set once a control step exceeded its bound: the integrator may retry the failed step and
+  // report its own failure instead, so the cause is kept here (Robot::step_budget_failure).
+  mutable std::string budget_failure_;
+
+ public:
+  const std::string& budget_failure() const { return budget_failure_; }
 };
 
 }  // namespace
@@ -204,6 +296,15 @@ Robot::Robot(const RobotDescription& robot, const DriveParams& drive, const Robo
                 " give " + std::to_string(drive.joints.size()) + " joints, robot '" +
                 robot.name + "' has " + std::to_string(n));
   }
+  // A NaN, zero or negative bound must not switch the divergence check off.
+  if (!(options.max_integrator_steps >= 1) || !std::isfinite(options.max_integrator_steps))
+    throw Error("max_integrator_steps = " + Num(options.max_integrator_steps) +
+                " must be a finite number >= 1");
+  if (!(options.control_period >= 0) || !std::isfinite(options.control_period))
+    throw Error("control_period = " + Num(options.control_period) + " s must be >= 0");
+  if (!(options.max_step_wall_time > 0) || !std::isfinite(options.max_step_wall_time))
+    throw Error("max_step_wall_time = " + Num(options.max_step_wall_time) +
+                " s must be a finite number > 0");
   impl_->robot = robot;
   impl_->drive = drive;
   impl_->options = options;
@@ -292,10 +393,16 @@ void Robot::SetMotorState(SimTK::State* s, const Eigen::VectorXd& theta,
   for (int i = 0; i < num_dofs(); ++i) impl_->drive_force->SetRotor(s, i, theta(i), thetadot(i));
 }
 
+const std::string& Robot::step_budget_failure() const {
+  return impl_->drive_force->budget_failure();
+}
+
 void Robot::SetCommandedTorque(SimTK::State* s, const Eigen::VectorXd& tau_d) const {
   impl_->CheckSize(tau_d, "tau_d");
   SimTK::Vector& v = impl_->drive_force->UpdTauD(s);
   for (int i = 0; i < num_dofs(); ++i) v[i] = tau_d(i);
+  // The simulation commands a torque once per control step, before integrating it.
+  impl_->drive_force->StartControlStep(*s);
 }
 
 double Robot::CalcMechanicalEnergy(const SimTK::State& s) const {

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "common/error.h"
 #include "robot/drive_params.h"
 #include "robot/robot_description.h"
 
@@ -34,6 +35,25 @@ struct RobotOptions {
   bool friction = false;           // Gaz et al. joint friction in the plant
   bool joint_limits = true;        // compliant stops at the URDF limits
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // base pose in the world
+  // Work bound of one control step (from one SetCommandedTorque to the next): a step needing
+  // more integrator steps, or more wall time, ends the run as diverged instead of hanging.
+  // Counted as drive-force evaluations, kEvaluationsPerStep per integrator step (the most any
+  // offered Runge-Kutta method takes, RungeKuttaFeldberg's 6 stages).
+  double max_integrator_steps = 1e5;
+  double max_step_wall_time = 2;  // s
+  // The control period, s: only evaluations inside [t_k, t_k + control_period) count, and the
+  // clock starts at the first of them, so slow work between steps (callbacks, tree builds)
+  // never counts. 0: every evaluation after SetCommandedTorque counts.
+  double control_period = 0;
+};
+
+constexpr int kEvaluationsPerStep = 6;
+
+// The error a control step that exceeds its work bound throws; its message starts with
+// "simulation diverged at t = ".
+class StepBudgetError : public Error {
+ public:
+  using Error::Error;
 };
 
 class Robot {
@@ -70,6 +90,8 @@ class Robot {
   void SetMotorState(SimTK::State* s, const Eigen::VectorXd& theta,
                      const Eigen::VectorXd& thetadot) const;
   void SetCommandedTorque(SimTK::State* s, const Eigen::VectorXd& tau_d) const;
+  // The StepBudgetError message once a control step exceeded its work bound, else empty.
+  const std::string& step_budget_failure() const;
 
   // Kinetic energy of links and rotors plus all potential energy (springs, gravity, stops).
   double CalcMechanicalEnergy(const SimTK::State& s) const;

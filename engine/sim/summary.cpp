@@ -88,7 +88,8 @@ void WriteSummary(const Simulation& sim) {
   if (!sim.body_parts().empty()) j["iso_ts_15066"] = report::ToJson(sim.iso_report());
   if (!sim.log_path().empty()) j["log"] = sim.log_path();
   j["warnings"] = sim.warnings();
-  WriteFileAtomic((std::filesystem::path(o.out_dir) / "summary.json").string(), j.dump(2) + "\n");
+  WriteFileAtomically((std::filesystem::path(o.out_dir) / "summary.json").string(), j.dump(2) + "\n",
+                      "summary");
 }
 
 std::string WriteTable(const std::string& out_dir, const std::string& name,
@@ -106,14 +107,14 @@ std::string WriteTable(const std::string& out_dir, const std::string& name,
   std::filesystem::create_directories(out_dir);
   const std::string path = (std::filesystem::path(out_dir) / name).string();
   // Written beside the target and renamed, so a reader never sees half a table.
-  const std::string tmp = path + ".tmp";
+  const std::string tmp = TemporaryPathFor(path);
   {
     CsvLog table;
     table.Open(tmp, columns);
     for (const auto& row : rows) table.Row(row);
     table.Close();
   }
-  std::filesystem::rename(tmp, path);
+  CommitTemporary(tmp, path, "sim:write_csv");
   return path;
 }
 

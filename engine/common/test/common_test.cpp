@@ -58,15 +58,16 @@ TEST(AtomicFile, ReplacesWholeAndKeepsTheOldFileOnFailure) {
   const fs::path dir = fs::temp_directory_path() / "clampsim_common_test";
   fs::remove_all(dir);
   const fs::path file = dir / "a" / "b" / "summary.json";
-  WriteFileAtomic(file.string(), "first\n");
+  WriteFileAtomically(file.string(), "first\n", "test");
   EXPECT_EQ(Read(file), "first\n");
-  WriteFileAtomic(file.string(), "second\n");
+  WriteFileAtomically(file.string(), "second\n", "test");
   EXPECT_EQ(Read(file), "second\n");
-  EXPECT_FALSE(fs::exists(file.string() + ".tmp"));
+  for (const auto& entry : fs::directory_iterator(file.parent_path()))
+    EXPECT_EQ(entry.path().filename(), "summary.json") << "a temporary file is left";
   // A target that is a folder cannot be replaced: an Error naming it, the folder untouched.
   fs::create_directories(dir / "folder");
   try {
-    WriteFileAtomic((dir / "folder").string(), "x");
+    WriteFileAtomically((dir / "folder").string(), "x", "test");
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("folder"), std::string::npos);
