@@ -44,8 +44,8 @@ void CheckJointValues(lua_State* L, const Eigen::VectorXd& q, const std::string&
     const double lo = limited ? j.q_min - 1 : -100, hi = limited ? j.q_max + 1 : 100;
     if (q(i) < lo || q(i) > hi) {
       throw Error(what + ": joint " + std::to_string(i + 1) + " ('" + j.name + "') = " +
-                  FormatNumber(q(i)) + " is outside [" + FormatNumber(lo) + ", " +
-                  FormatNumber(hi) + "]");
+                  FormatExact(q(i)) + " is outside [" + FormatExact(lo) + ", " +
+                  FormatExact(hi) + "]");
     }
   }
 }

@@ -70,17 +70,17 @@ int l_new(lua_State* L) {
     o.duration = SetOr(context, "duration", OptNumberField(L, 1, "duration", o.duration, ctx));
     CheckRange(o.duration, 0, 1e6, false, ctx + ": duration (s)");
     if (o.duration > 0 && o.dt > o.duration) {
-      throw Error(ctx + ": dt = " + FormatNumber(o.dt) + " s is longer than duration = " +
-                  FormatNumber(o.duration) + " s, so no control step would run");
+      throw Error(ctx + ": dt = " + FormatExact(o.dt) + " s is longer than duration = " +
+                  FormatExact(o.duration) + " s, so no control step would run");
     }
     if (o.duration / o.dt > 1e9) {
-      throw Error(ctx + ": duration / dt = " + FormatNumber(o.duration / o.dt) +
+      throw Error(ctx + ": duration / dt = " + FormatExact(o.duration / o.dt) +
                   " control steps is more than 1e9");
     }
     const double seed = SetOr(context, "seed", OptNumberField(L, 1, "seed", 1, ctx));
     // Integers up to 2^53 are exact in a double (and in a Lua float); larger ones are not.
     if (!(seed >= 0 && seed <= 9007199254740992.0) || seed != std::floor(seed)) {
-      throw Error(ctx + ": seed = " + FormatNumber(seed) + " must be an integer in [0, 2^53]");
+      throw Error(ctx + ": seed = " + FormatExact(seed) + " must be an integer in [0, 2^53]");
     }
     o.seed = static_cast<uint64_t>(seed);
     o.accuracy = SetOr(context, "accuracy", OptNumberField(L, 1, "accuracy", o.accuracy, ctx));
@@ -406,7 +406,10 @@ int l_record(lua_State* L) {
       sim->Record(key, std::nan(""));
       return 0;
     }
-    const double v = CheckFiniteArg(L, 3, "sim:record '" + key + "'");
+    const double v = luaL_checknumber(L, 3);
+    if (!std::isfinite(v))
+      throw Error("sim:record '" + key + "' = " + FormatExact(v) +
+                  " must be a finite number (record nil for \"never\")");
     if (!std::isfinite(v))
       throw Error("sim:record('" + key + "'): the value is " + FormatExact(v) +
                   "; record nil for \"never\"");

@@ -32,16 +32,6 @@ struct ScriptContext {
   std::map<const sim::Simulation*, std::shared_ptr<RenderJobs>> render_jobs;
   // Where each body part was placed: "script.lua:12: " by simulation and name (bind_scene.cpp).
   std::map<std::pair<const sim::Simulation*, std::string>, std::string> placed_at;
-};
-
-// bind_render.cpp: draws the snapshots and videos a simulation captured (after sim:run(),
-// and at the end of the script for simulations stepped by hand); records `render_s` in its
-// results. RenderSeconds: the wall time spent so, kept out of the run's own wall time and rtf.
-void FlushRenders(ScriptContext& context, sim::Simulation& sim);
-double RenderSeconds(const ScriptContext& context, const sim::Simulation& sim);
-// bind_scene.cpp: an error of the run about a body part, pointed at its sim:bodypart line.
-[[noreturn]] void RethrowAtPlacement(lua_State* L, const sim::Simulation& sim,
-                                     const std::exception& e);
   // Depth of Lua controller functions and sim callbacks running now: inside them the step is
   // under way, so stepping, or replacing the running controller, is refused with a named error.
   int controller_depth = 0;
@@ -53,6 +43,15 @@ double RenderSeconds(const ScriptContext& context, const sim::Simulation& sim);
   // applied by sim:robot (robot::RobotOptions), per simulation.
   std::map<const sim::Simulation*, std::pair<double, double>> step_bounds;
 };
+
+// bind_render.cpp: draws the snapshots and videos a simulation captured (after sim:run(),
+// and at the end of the script for simulations stepped by hand); records `render_s` in its
+// results. RenderSeconds: the wall time spent so, kept out of the run's own wall time and rtf.
+void FlushRenders(ScriptContext& context, sim::Simulation& sim);
+double RenderSeconds(const ScriptContext& context, const sim::Simulation& sim);
+// bind_scene.cpp: an error of the run about a body part, pointed at its sim:bodypart line.
+[[noreturn]] void RethrowAtPlacement(lua_State* L, const sim::Simulation& sim,
+                                     const std::exception& e);
 
 // Counts a nesting level of ScriptContext for the lifetime of the object (exceptions included).
 class DepthScope {

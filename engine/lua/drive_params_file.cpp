@@ -63,15 +63,15 @@ void CheckDriveDynamics(const std::string& where, const robot::JointDriveParams&
   const double omega = std::sqrt((1 + p.K_T) * p.K / p.B);
   const double damping_rate = (p.D + p.K_S * p.K) / p.B;  // 1/s, the spring damper's pole
   if (!(omega <= kMaxDriveFrequency)) {
-    throw Error(where + ": K = " + FormatNumber(p.K) + ", B = " + FormatNumber(p.B) +
-                ", K_T = " + FormatNumber(p.K_T) + " give a drive mode sqrt((1 + K_T) K / B) = " +
-                FormatNumber(omega) + " rad/s, above the " + FormatNumber(kMaxDriveFrequency) +
+    throw Error(where + ": K = " + FormatExact(p.K) + ", B = " + FormatExact(p.B) +
+                ", K_T = " + FormatExact(p.K_T) + " give a drive mode sqrt((1 + K_T) K / B) = " +
+                FormatExact(omega) + " rad/s, above the " + FormatExact(kMaxDriveFrequency) +
                 " rad/s the integrator resolves");
   }
   if (!(damping_rate <= kMaxDriveFrequency)) {
-    throw Error(where + ": D = " + FormatNumber(p.D) + ", K_S = " + FormatNumber(p.K_S) +
-                " give a damping rate (D + K_S K) / B = " + FormatNumber(damping_rate) +
-                " 1/s, above " + FormatNumber(kMaxDriveFrequency) + " 1/s");
+    throw Error(where + ": D = " + FormatExact(p.D) + ", K_S = " + FormatExact(p.K_S) +
+                " give a damping rate (D + K_S K) / B = " + FormatExact(damping_rate) +
+                " 1/s, above " + FormatExact(kMaxDriveFrequency) + " 1/s");
   }
 }
 
@@ -131,9 +131,9 @@ robot::DriveParams LoadDriveParams(const std::string& path, const robot::RobotDe
       OptNumberField(L, -1, "limit_dissipation", params.limit_dissipation, ctx);
   if (!(params.tau_rate_max >= 0) || !(params.limit_stiffness > 0) ||
       !(params.limit_dissipation >= 0)) {
-    throw Error(path + ": tau_rate_max = " + FormatNumber(params.tau_rate_max) +
-                ", limit_stiffness = " + FormatNumber(params.limit_stiffness) +
-                ", limit_dissipation = " + FormatNumber(params.limit_dissipation) +
+    throw Error(path + ": tau_rate_max = " + FormatExact(params.tau_rate_max) +
+                ", limit_stiffness = " + FormatExact(params.limit_stiffness) +
+                ", limit_dissipation = " + FormatExact(params.limit_dissipation) +
                 ": tau_rate_max and limit_dissipation must be >= 0, limit_stiffness > 0");
   }
   return params;

@@ -108,7 +108,7 @@ double OptNumberField(lua_State* L, int table, const char* key, double fallback,
     v = lua_tonumber(L, -1);
     if (!std::isfinite(v)) {
       lua_pop(L, 1);
-      throw Error(context + ": field '" + key + "' = " + FormatNumber(v) +
+      throw Error(context + ": field '" + key + "' = " + FormatExact(v) +
                   " must be a finite number");
     }
   }
@@ -127,14 +127,14 @@ double OptRangeField(lua_State* L, int table, const char* key, double fallback, 
 void CheckRange(double v, double lo, double hi, bool lo_open, const std::string& what) {
   const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
   if (ok) return;
-  std::string range = std::string(lo_open ? "> " : ">= ") + FormatNumber(lo);
-  if (hi < std::numeric_limits<double>::max()) range += " and <= " + FormatNumber(hi);
-  throw Error(what + " = " + FormatNumber(v) + " must be a finite number " + range);
+  std::string range = std::string(lo_open ? "> " : ">= ") + FormatExact(lo);
+  if (hi < std::numeric_limits<double>::max()) range += " and <= " + FormatExact(hi);
+  throw Error(what + " = " + FormatExact(v) + " must be a finite number " + range);
 }
 
 double CheckFiniteArg(lua_State* L, int index, const std::string& what) {
   const double v = luaL_checknumber(L, index);
-  if (!std::isfinite(v)) throw Error(what + " = " + FormatNumber(v) + " must be a finite number");
+  if (!std::isfinite(v)) throw Error(what + " = " + FormatExact(v) + " must be a finite number");
   return v;
 }
 
@@ -172,7 +172,7 @@ Eigen::VectorXd ToVector(lua_State* L, int index, int n, const std::string& what
   index = lua_absindex(L, index);
   if (lua_isnumber(L, index) && n > 0) {
     const double x = lua_tonumber(L, index);
-    if (!std::isfinite(x)) throw Error(what + " = " + FormatNumber(x) + " must be a finite number");
+    if (!std::isfinite(x)) throw Error(what + " = " + FormatExact(x) + " must be a finite number");
     return Eigen::VectorXd::Constant(n, x);
   }
   if (!lua_istable(L, index)) throw Error(what + ": expected a table of numbers");
@@ -191,7 +191,7 @@ Eigen::VectorXd ToVector(lua_State* L, int index, int n, const std::string& what
     v(i) = lua_tonumber(L, -1);
     lua_pop(L, 1);
     if (!std::isfinite(v(i))) {
-      throw Error(what + ": element " + std::to_string(i + 1) + " = " + FormatNumber(v(i)) +
+      throw Error(what + ": element " + std::to_string(i + 1) + " = " + FormatExact(v(i)) +
                   " must be a finite number");
     }
   }

@@ -51,12 +51,12 @@ void FinishSimulations(const ScriptContext& context, const std::string& failure,
     if (signal) {
       end.status = "interrupted";
       end.reason = "interrupted by " + sim::SignalName(signal) + " at t = " +
-                   FormatNumber(sim->time()) + " s";
+                   FormatExact(sim->time()) + " s";
       end.signal = signal;
     } else if (exit_code >= 0) {
       end.status = "exited";
       end.reason = "the script called os.exit(" + std::to_string(exit_code) + ") at t = " +
-                   FormatNumber(sim->time()) + " s";
+                   FormatExact(sim->time()) + " s";
       end.exit_code = exit_code;
     } else if (!BudgetFailure(*sim).empty()) {
       // A control step over its work bound reaches the simulation as an integrator error.

@@ -37,7 +37,7 @@ if(NOT type STREQUAL "NULL")
   message(FATAL_ERROR "'never' is not null in summary.json (${type}):\n${summary}")
 endif()
 run_script(nan_record "local sim = clampsim.new{ duration = 0 }\nsim:record('x', 0/0)\n" r)
-if(r EQUAL 0 OR NOT r_out MATCHES "sim:record\\('x'\\): the value is nan; record nil for \"never\"")
+if(r EQUAL 0 OR NOT r_out MATCHES "sim:record 'x' = nan must be a finite number \\(record nil for \"never\"\\)")
   message(FATAL_ERROR "a NaN record is not an error:\n${r_out}")
 endif()
 # 4. In a sweep, "never" is an empty cell of results.csv.

@@ -205,7 +205,7 @@ TEST(RobotDescriptionTest, BadPrimitivesAreNamed) {
     return std::string("no error");
   };
   const std::string where = "collision primitives file '" + path.string() + "', line 2: ";
-  EXPECT_EQ(message("# ok\ncapsule 0 0 0 0 0 1 -0.1\n"), where + "radius = -0.10000000000000001 must be > 0");
+  EXPECT_EQ(message("# ok\ncapsule 0 0 0 0 0 1 -0.1\n"), where + "radius = -0.1 must be > 0");
   EXPECT_EQ(message("# ok\ncone 0 0 0 0 0 1 0.1\n"), where + "unknown primitive 'cone' (capsule, cylinder)");
   EXPECT_EQ(message("#\ncapsule 0 0 0 0 nan 1 0.1\n"), where + "'nan' is not a finite number");
   EXPECT_EQ(message("#\ncylinder 0 0 0 0 0 0 0.1\n"), where + "a cylinder needs two distinct end points");
