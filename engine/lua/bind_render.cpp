@@ -87,6 +87,16 @@ RenderJobs& Jobs(lua_State* L, const sim::Simulation& sim) {
   return *slot;
 }
 
+// Captures a video's frames from now on, every speed / fps seconds of simulated time.
+void ScheduleVideo(lua_State* L, sim::Simulation& sim, const std::shared_ptr<VideoJob>& job) {
+  Jobs(L, sim).videos.push_back(job);
+  auto capture = [job](sim::Simulation& s) {
+    job->frames.push_back(render::CaptureFrame(s, job->spec.overlays));
+  };
+  sim.At(sim.time(), capture);
+  sim.Every(job->speed / job->fps, capture);
+}
+
 void DrawImage(const sim::Simulation& sim, const SnapshotSpec& spec,
                const render::SceneFrame& frame, const std::string& path) {
   const render::SceneView view = render::BuildSceneView(sim, frame, spec.overlays);
@@ -330,12 +340,7 @@ int l_video(lua_State* L) {
                   FormatExact(job->speed));
     CheckWritable(L, *sim, job->spec.file, ctx);
     job->spec.file = OutputPath(*sim, job->spec.file);
-    Jobs(L, *sim).videos.push_back(job);
-    auto capture = [job](sim::Simulation& s) {
-      job->frames.push_back(render::CaptureFrame(s, job->spec.overlays));
-    };
-    sim->At(sim->time(), capture);
-    sim->Every(job->speed / job->fps, capture);
+    ScheduleVideo(L, *sim, job);
     return 0;
   });
 }
@@ -646,12 +651,7 @@ int l_run_or_render(lua_State* L) {
       job->spec.overlays.label = true;
       job->fps = req.fps;
       job->speed = req.speed;
-      Jobs(L, *sim).videos.push_back(job);
-      auto capture = [job](sim::Simulation& s) {
-        job->frames.push_back(render::CaptureFrame(s, job->spec.overlays));
-      };
-      sim->At(sim->time(), capture);
-      sim->Every(job->speed / job->fps, capture);
+      ScheduleVideo(L, *sim, job);
       return 0;
     });
     lua_pushvalue(L, lua_upvalueindex(1));

@@ -1,8 +1,8 @@
--- Every option README.md's table lists for a Cartesian controller is accepted and read by that
+-- Every option engine/lua/README.md's table lists for a Cartesian controller is accepted and read by that
 -- controller (the binding throws "accepted but not read" otherwise), every listed option a law
 -- does not use is an error naming the laws that do, and the controllers know no option the
 -- table does not list.
-local readme = assert(io.open("README.md")):read("a")
+local readme = assert(io.open("engine/lua/README.md")):read("a")
 local laws_all = { "cartesian_impedance", "ccic", "comparative" }
 local documented, order = {}, {}
 local in_table = false
