@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "common/error.h"
+#include "common/format.h"
 #include "control/alignment.h"
 #include "control/ccic.h"
 #include "control/comparative_law.h"
@@ -15,11 +16,7 @@
 namespace clampsim::control {
 namespace {
 
-std::string Str(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", v);
-  return buffer;
-}
+std::string Str(double v) { return FormatExact(v); }
 
 std::string Str(const Eigen::Vector3d& v) {
   return "(" + Str(v.x()) + ", " + Str(v.y()) + ", " + Str(v.z()) + ")";

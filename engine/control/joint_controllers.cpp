@@ -49,6 +49,15 @@ Eigen::VectorXd JointTargetController::target_rate(double t) const {
   return rate * (q_goal_ - q_start_);
 }
 
+JointGains DefaultJointGains(int n) {
+  JointGains g{Eigen::VectorXd::Constant(n, 100.0), Eigen::VectorXd::Constant(n, 10.0)};
+  if (n == 7) {
+    g.stiffness << 600, 600, 600, 600, 250, 150, 50;
+    g.damping << 50, 50, 50, 50, 30, 25, 15;
+  }
+  return g;
+}
+
 PdGravityController::PdGravityController(const Eigen::VectorXd& q_d, const Eigen::VectorXd& kp,
                                          const Eigen::VectorXd& kd)
     : JointTargetController(q_d), kp_(kp), kd_(kd) {}

@@ -66,6 +66,16 @@ class JointController {
   virtual int contact_hint_link() const { return -1; }
 };
 
+// Default joint gains of the joint-space controllers: for a 7-joint arm (the Panda) the
+// stiffness and damping of Franka's example joint-impedance controller (franka_ros,
+// franka_example_controllers, joint_impedance_example_controller: k_gains 600, 600, 600, 600,
+// 250, 150, 50 Nm/rad; d_gains 50, 50, 50, 50, 30, 25, 15 Nm s/rad); a neutral 100 / 10 for
+// other robots.
+struct JointGains {
+  Eigen::VectorXd stiffness, damping;
+};
+JointGains DefaultJointGains(int num_dofs);
+
 // A controller that follows joint targets: a new target is reached by a quintic (minimum-jerk)
 // interpolation over a given duration, or at once when the duration is 0.
 class JointTargetController : public JointController {

@@ -20,8 +20,7 @@ namespace {
 // The controller of the Controller userdata at index 1 (ControllerRef's first member is the
 // SimPtr, see bind_robot.cpp), if it is a Cartesian one.
 control::CartesianController& CheckCartesian(lua_State* L, const char* what) {
-  auto* sim = static_cast<SimPtr*>(luaL_checkudata(L, 1, kControllerType));
-  auto* c = dynamic_cast<control::CartesianController*>((*sim)->controller());
+  auto* c = dynamic_cast<control::CartesianController*>(&CheckController(L, what));
   if (!c) throw Error(std::string(what) + ": this controller is not a Cartesian controller");
   return *c;
 }

@@ -9,7 +9,8 @@ namespace clampsim::lua {
 namespace {
 
 struct ControllerRef {
-  SimPtr sim;
+  SimPtr sim;           // first member: see CheckController
+  uint64_t generation;  // the simulation's controller_generation() when this one was set
 };
 
 const sim::Simulation& RobotSim(lua_State* L) {
@@ -269,13 +270,9 @@ int l_controller(lua_State* L) {
     }
     luaL_checktype(L, 3, LUA_TTABLE);
     const std::string ctx = "robot:controller('" + name + "')";
-    // Franka's example joint gains for the Panda; a neutral default for other robots.
-    Eigen::VectorXd k_default = Eigen::VectorXd::Constant(n, 100.0);
-    Eigen::VectorXd d_default = Eigen::VectorXd::Constant(n, 10.0);
-    if (n == 7) {
-      k_default << 600, 600, 600, 600, 250, 150, 50;
-      d_default << 50, 50, 50, 50, 30, 25, 15;
-    }
+    const control::JointGains gains = control::DefaultJointGains(n);
+    const Eigen::VectorXd& k_default = gains.stiffness;
+    const Eigen::VectorXd& d_default = gains.damping;
     std::unique_ptr<control::JointController> controller;
     if (name == "pd_gravity") {
       CheckKeys(L, 3, {"kp", "kd", "q_d"}, ctx);
@@ -323,14 +320,14 @@ int l_controller(lua_State* L) {
     }
     sim.SetController(std::move(controller));
     NewUserdata<ControllerRef>(L, kControllerType,
-                               ControllerRef{*static_cast<SimPtr*>(lua_touserdata(L, 1))});
+                               ControllerRef{*static_cast<SimPtr*>(lua_touserdata(L, 1)),
+                                             sim.controller_generation()});
     return 1;
   });
 }
 
 control::JointTargetController& CheckTargetController(lua_State* L, const char* what) {
-  auto* ref = static_cast<ControllerRef*>(luaL_checkudata(L, 1, kControllerType));
-  auto* c = dynamic_cast<control::JointTargetController*>(ref->sim->controller());
+  auto* c = dynamic_cast<control::JointTargetController*>(&CheckController(L, what));
   if (!c) throw Error(std::string(what) + ": this controller has no joint target");
   return *c;
 }
@@ -358,8 +355,7 @@ int l_ctl_target(lua_State* L) {
 
 int l_ctl_name(lua_State* L) {
   return Guard(L, [L] {
-    auto* ref = static_cast<ControllerRef*>(luaL_checkudata(L, 1, kControllerType));
-    lua_pushstring(L, ref->sim->controller() ? ref->sim->controller()->name().c_str() : "");
+    lua_pushstring(L, CheckController(L, "controller:name").name().c_str());
     return 1;
   });
 }
@@ -370,6 +366,15 @@ int l_ctl_gc(lua_State* L) { return GcUserdata<ControllerRef>(L, kControllerType
 }  // namespace
 
 void PushRobot(lua_State* L, const SimPtr& sim) { NewUserdata<SimPtr>(L, kRobotType, sim); }
+
+control::JointController& CheckController(lua_State* L, const std::string& what) {
+  auto* ref = static_cast<ControllerRef*>(luaL_checkudata(L, 1, kControllerType));
+  control::JointController* c = ref->sim->controller();
+  if (!c || ref->sim->controller_generation() != ref->generation)
+    throw Error(what + ": this controller was replaced by a later robot:controller(...) call; "
+                "use the object that call returned");
+  return *c;
+}
 
 void RegisterRobot(lua_State* L) {
   static const luaL_Reg robot_methods[] = {

@@ -193,7 +193,7 @@ int l_robot(lua_State* L) {
     lua_pop(L, 1);
 
     const robot::RobotDescription description = robot::LoadUrdf(urdf);
-    const std::string default_params = (fs::path(urdf).parent_path() / "flexible.lua").string();
+    const std::string default_params = robot::DefaultDriveParamsPath(urdf);
     std::string params_path = OptStringField(L, 3, "params", "", ctx);
     robot::DriveParams drive;
     if (!params_path.empty()) {
@@ -204,11 +204,7 @@ int l_robot(lua_State* L) {
       throw Error(ctx + ": flexible joints need drive parameters, and '" + default_params +
                   "' does not exist (give params = PATH, or joints = 'rigid')");
     } else {
-      drive.joints.assign(description.num_dofs(), robot::JointDriveParams{});
-      for (int i = 0; i < description.num_dofs(); ++i) {
-        drive.joints[i].B = 0;
-        drive.joints[i].friction_A = description.movable_joint(i).friction;
-      }
+      drive = robot::RigidDriveParams(description);
     }
     sim->AddRobot(description, drive, options);
     if (lua_getfield(L, 3, "noise") == LUA_TTABLE) {

@@ -85,6 +85,9 @@ constexpr const char* kControllerType = "clampsim.Controller";
 
 SimPtr& CheckSim(lua_State* L, int index);
 void PushRobot(lua_State* L, const SimPtr& sim);
+// The controller of the Controller userdata at index 1; Error naming `what` when a later
+// robot:controller call replaced it.
+control::JointController& CheckController(lua_State* L, const std::string& what);
 
 // Each adds its functions to the module table on top of the stack and creates its metatables.
 void RegisterSim(lua_State* L);      // bind_sim.cpp: clampsim.new and the Simulation type

@@ -6,6 +6,7 @@
 
 namespace clampsim::robot {
 
+
 struct JointDriveParams {
   double K = 1e4;          // joint stiffness, Nm/rad (2.10)
   double B = 0.5;          // reflected rotor inertia, kg m^2 (2.11)

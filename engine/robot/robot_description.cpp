@@ -354,4 +354,18 @@ RobotDescription LoadUrdf(const std::string& path) {
   return robot;
 }
 
+std::string DefaultDriveParamsPath(const std::string& urdf_path) {
+  return (std::filesystem::path(urdf_path).parent_path() / "flexible.lua").string();
+}
+
+DriveParams RigidDriveParams(const RobotDescription& description) {
+  DriveParams drive;
+  drive.joints.assign(description.num_dofs(), JointDriveParams{});
+  for (int i = 0; i < description.num_dofs(); ++i) {
+    drive.joints[i].B = 0;
+    drive.joints[i].friction_A = description.movable_joint(i).friction;
+  }
+  return drive;
+}
+
 }  // namespace clampsim::robot

@@ -7,6 +7,8 @@
 
 #include <Eigen/Geometry>
 
+#include "robot/drive_params.h"
+
 namespace clampsim::robot {
 
 enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
@@ -87,5 +89,13 @@ std::string CollisionPrimitivesPath(const std::string& mesh_path);
 // says it, the reason) for a missing or malformed file, a missing mesh, or a joint type or
 // inertial this simulator does not support.
 RobotDescription LoadUrdf(const std::string& path);
+
+// Where a robot's drive parameters are looked for when a script names none: flexible.lua next
+// to its URDF (robots/panda/flexible.lua for robots/panda/panda.urdf).
+std::string DefaultDriveParamsPath(const std::string& urdf_path);
+
+// Drive parameters of a rigid robot without a parameter file: no rotor inertia, and the URDF's
+// joint friction as the Coulomb term.
+DriveParams RigidDriveParams(const RobotDescription& description);
 
 }  // namespace clampsim::robot

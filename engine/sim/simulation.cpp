@@ -50,6 +50,7 @@ struct Simulation::Impl {
   std::mt19937_64 rng;
   int64_t step = 0;
   Eigen::VectorXd command;  // this step's limited tau_d
+  uint64_t controller_generation = 0;
 
   // The contact report of the current state; recomputed when the state has changed.
   mutable std::vector<contact::PairReport> contacts;
@@ -258,7 +259,10 @@ control::JointSensors Simulation::ReadSensors() {
 void Simulation::SetController(std::unique_ptr<control::JointController> controller) {
   robot();
   impl_->controller = std::move(controller);
+  ++impl_->controller_generation;
 }
+
+uint64_t Simulation::controller_generation() const { return impl_->controller_generation; }
 
 control::JointController* Simulation::controller() { return impl_->controller.get(); }
 const control::JointController* Simulation::controller() const { return impl_->controller.get(); }

@@ -129,6 +129,8 @@ class Simulation {
   void SetController(std::unique_ptr<control::JointController> controller);
   control::JointController* controller();
   const control::JointController* controller() const;
+  // Counts SetController calls: a handle to a controller knows whether it was replaced.
+  uint64_t controller_generation() const;
   void SetNoise(const SensorNoise& noise);
   // A constant force f_W (N, in W) on the plant's link `link` at the point p_L (m, link frame),
   // held until cleared: a known push for observer tests and scripted disturbances. Several
