@@ -25,6 +25,14 @@ bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") ==
 
 const char* const kLineColours[] = {"#c00000", "#7030a0", "#008000", "#e08000", "#404040"};
 
+// Bar panels draw their horizontal lines as dashed arrows across the plot (no legend entry).
+void HLineArrows(const PlotPanel& panel, std::ostream& g) {
+  for (size_t k = 0; k < panel.hlines.size(); ++k)
+    g << "set arrow from graph 0, first " << panel.hlines[k].value << " to graph 1, first "
+      << panel.hlines[k].value << " nohead dashtype 2 linewidth 2 linecolor rgb '"
+      << kLineColours[k % 5] << "'\n";
+}
+
 std::string RangeText(const Range& r) {
   std::ostringstream s;
   s.precision(10);
@@ -176,10 +184,7 @@ void WritePanel(const PlotSpec& spec, const PlotPanel& panel, int ix,
       g << (k ? ", " : "") << Quote(panel.y[k]) << " " << k + 1;
     g << ") rotate by 30 right noenhanced\nset xrange [0.4:" << iy.size() + 0.6 << "]\n"
       << (panel.yrange.set() || panel.logy ? "" : "set yrange [0:*]\n");
-    for (size_t k = 0; k < panel.hlines.size(); ++k)
-      g << "set arrow from graph 0, first " << panel.hlines[k].value << " to graph 1, first "
-        << panel.hlines[k].value << " nohead dashtype 2 linewidth 2 linecolor rgb '"
-        << kLineColours[k % 5] << "'\n";
+    HLineArrows(panel, g);
     g << "plot ";
     for (size_t k = 0; k < iy.size(); ++k)
       g << (k ? ", " : "") << data << " using (" << k + 1 << "):" << iy[k]
@@ -194,10 +199,7 @@ void WritePanel(const PlotSpec& spec, const PlotPanel& panel, int ix,
       << (stacked ? "set key outside right top vertical noenhanced\n"
                   : "set key outside top center horizontal noenhanced\n")
       << "set key autotitle columnhead\nset xtics rotate by 30 right noenhanced\n";
-    for (size_t k = 0; k < panel.hlines.size(); ++k)
-      g << "set arrow from graph 0, first " << panel.hlines[k].value << " to graph 1, first "
-        << panel.hlines[k].value << " nohead dashtype 2 linewidth 2 linecolor rgb '"
-        << kLineColours[k % 5] << "'\n";
+    HLineArrows(panel, g);
     g << "plot ";
     for (size_t k = 0; k < iy.size(); ++k)
       g << (k ? ", " : "") << data << " using " << iy[k]
