@@ -57,8 +57,8 @@ SignalProvider ContactSignals() {
                   "' (known: force, normal_force, depth, area, pressure, count)");
     Signal s;
     s.columns = {name};
-    s.fill = [part, f](const Simulation& sim, double* o) {
-      const PartContact c = SumPartContacts(sim.Contacts(), part);
+    s.fill = [part, f](const Simulation& at, double* o) {
+      const PartContact c = SumPartContacts(at.Contacts(), part);
       const double values[] = {c.f_W.norm(), c.normal_force, c.depth, c.area,
                                c.area > 0 ? c.normal_force / c.area : 0.0,
                                static_cast<double>(c.count)};

@@ -45,9 +45,9 @@ SignalProvider ControllerSignals() {
     }
     // The controller running when the row is written (a script may have replaced the one the
     // log was set up with; then its values are NaN unless it publishes the same signal).
-    s.fill = [signal, width, index](const Simulation& sim, double* o) {
+    s.fill = [signal, width, index](const Simulation& at, double* o) {
       Eigen::VectorXd v;
-      if (const control::JointController* c = sim.controller()) v = c->SignalValue(signal);
+      if (const control::JointController* c = at.controller()) v = c->SignalValue(signal);
       if (v.size() != width) v = Eigen::VectorXd::Constant(width, std::nan(""));
       if (index >= 0) {
         o[0] = v(index);

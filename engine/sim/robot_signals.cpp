@@ -57,12 +57,12 @@ SignalProvider RobotSignals() {
     if (component) {
       const int i = *component;
       s.columns = {name};
-      s.fill = [get = get, i](const Simulation& sim, double* o) { o[0] = get(sim)(i); };
+      s.fill = [get = get, i](const Simulation& at, double* o) { o[0] = get(at)(i); };
     } else {
       if (width == 1) s.columns = {base};
       for (int i = 1; width > 1 && i <= width; ++i) s.columns.push_back(base + "." + std::to_string(i));
-      s.fill = [get = get](const Simulation& sim, double* o) {
-        const Eigen::VectorXd v = get(sim);
+      s.fill = [get = get](const Simulation& at, double* o) {
+        const Eigen::VectorXd v = get(at);
         for (int i = 0; i < v.size(); ++i) o[i] = v(i);
       };
     }
