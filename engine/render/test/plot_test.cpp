@@ -1,5 +1,7 @@
 // Plots through gnuplot (installed by .ci/packages.txt): a PNG of the requested size per kind,
 // and clear errors.
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,8 +18,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// One file per test process: CTest runs the tests of this file in parallel.
 std::string Csv() {
-  const std::string path = (fs::temp_directory_path() / "clampsim_plot_test.csv").string();
+  const std::string path =
+      (fs::temp_directory_path() / ("clampsim_plot_test_" + std::to_string(::getpid()) + ".csv")).string();
   std::ofstream out(path);
   out << "t,fc.norm,danger.link7,danger.hand\n";
   for (int i = 0; i <= 100; ++i)
