@@ -68,7 +68,6 @@ struct Simulation::Impl {
   RunStatus status = RunStatus::kNotRun;
   std::string stop_reason;
   std::map<std::string, double> results;
-  std::vector<std::string> warnings;
 
   double wall_time = 0;
   double render_s = 0;
@@ -319,15 +318,6 @@ void Simulation::Record(const std::string& key, double value) {
 
 const std::map<std::string, double>& Simulation::results() const { return impl_->results; }
 
-void Simulation::Warn(const std::string& message) {
-  for (const std::string& w : impl_->warnings)
-    if (w == message) return;
-  impl_->warnings.push_back(message);
-  std::fprintf(stderr, "clampsim: warning: %s\n", message.c_str());
-  if (impl_->finished) WriteSummary(*this);
-}
-
-const std::vector<std::string>& Simulation::warnings() const { return impl_->warnings; }
 
 std::string Simulation::WriteTable(const std::string& name, const std::vector<std::string>& columns,
                                    const std::vector<std::vector<double>>& rows) const {

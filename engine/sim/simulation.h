@@ -149,9 +149,6 @@ class Simulation {
   // A named figure for summary.json ("results"), set by scripts.
   void Record(const std::string& key, double value);
   const std::map<std::string, double>& results() const;
-  // A warning: printed on stderr once and listed in summary.json ("warnings").
-  void Warn(const std::string& message);
-  const std::vector<std::string>& warnings() const;
   // Writes a table (e.g. a thesis table or a time series computed by a script) as CSV into
   // the output folder; returns its path.
   std::string WriteTable(const std::string& name, const std::vector<std::string>& columns,
