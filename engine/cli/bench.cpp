@@ -445,6 +445,70 @@ int BenchContact() {
   return 0;
 }
 
+// The friction models on the contact scenes (engine/contact/README.md "Friction"): regularized
+// Coulomb at v_slip 1e-4, 1e-3 and 0.01, and elastic stiction at stiction_ratio 1, 10 (the
+// default) and 30, each as `--set` on the shipped script. Regularized friction tends to
+// Coulomb's as v_slip falls, so the v_slip 1e-4 run is the reference the others' peak and steady
+// contact force are compared with. One run each: the steps and forces are physics, the RTF
+// indicative.
+int BenchFriction() {
+  const fs::path tmp = fs::temp_directory_path() / ("clampsim-bench-friction-" + std::to_string(::getpid()));
+  const std::vector<ContactCase> scenes = {
+      {"hand", "hand pressed into the wall", "scripts/hand_wall_press.lua", {}, "", "contact.hand.force"},
+      {"abdomen", "abdominal box pressed into the wall", "scripts/abdomen_wall_press.lua", {}, "",
+       "contact.abdomen.force"},
+      {"human", "human's hand pressed into the wall", "scripts/human_hand_wall_press.lua", {}, "",
+       "contact.hand_r.force"},
+  };
+  struct Model {
+    std::string key, label;
+    std::map<std::string, std::string> sets;
+  };
+  const std::vector<Model> models = {
+      {"reg_1e-4", "regularized, v_slip 1e-4 (reference)", {{"friction_model", "regularized"}, {"v_slip", "1e-4"}}},
+      {"reg_1e-3", "regularized, v_slip 1e-3", {{"friction_model", "regularized"}, {"v_slip", "1e-3"}}},
+      {"reg_1e-2", "regularized, v_slip 0.01", {{"friction_model", "regularized"}, {"v_slip", "1e-2"}}},
+      {"stiction_1", "stiction, ratio 1", {{"friction_model", "stiction"}, {"stiction_ratio", "1"}}},
+      {"stiction", "stiction, ratio 10 (default)", {{"friction_model", "stiction"}}},
+      {"stiction_30", "stiction, ratio 30", {{"friction_model", "stiction"}, {"stiction_ratio", "30"}}},
+  };
+  std::printf("benchmark friction: the shipped scripts under each friction model (RungeKuttaMerson,\n");
+  std::printf("accuracy 1e-3); peak and steady (last 0.5 s) contact force against the regularized\n");
+  std::printf("run at v_slip 1e-4, the nearest to Coulomb's law; one run each\n\n");
+  std::printf("%-36s %-38s %7s %9s %8s %9s %8s %8s\n", "scene", "friction", "RTF", "peak N", "dev %",
+              "steady N", "dev %", "steps");
+  std::vector<std::string> keys;
+  auto key = [&keys](const std::string& name, double value) {
+    char text[64];
+    std::snprintf(text, sizeof text, ": %.3f", value);
+    keys.push_back(name + text);
+  };
+  for (const ContactCase& scene : scenes) {
+    std::vector<double> rtf(models.size());
+    std::vector<int64_t> steps(models.size());
+    for (size_t m = 0; m < models.size(); ++m)
+      rtf[m] = RunCase(scene, tmp / (scene.key + "_" + models[m].key), models[m].sets, &steps[m]);
+    const Log reference = ReadLog(tmp / (scene.key + "_" + models[0].key) / "log.csv");
+    for (size_t m = 0; m < models.size(); ++m) {
+      const Accuracy a =
+          Compare(ReadLog(tmp / (scene.key + "_" + models[m].key) / "log.csv"), reference, scene.force);
+      std::printf("%-36s %-38s %7.2f %9.2f %8.3f %9.2f %8.3f %8lld\n", m == 0 ? scene.label.c_str() : "",
+                  models[m].label.c_str(), rtf[m], a.peak, a.peak_err_pct, a.steady, a.steady_err_pct,
+                  static_cast<long long>(steps[m]));
+      if (m == 0) continue;
+      key("peak_dev_pct_" + scene.key + "_" + models[m].key, a.peak_err_pct);
+      key("steady_dev_pct_" + scene.key + "_" + models[m].key, a.steady_err_pct);
+    }
+    // The default (stiction, 3) against the old default (regularized 0.01, 1).
+    key("steps_ratio_" + scene.key, static_cast<double>(steps[2]) / steps[4]);
+    key("rtf_ratio_" + scene.key, rtf[4] / rtf[2]);
+  }
+  fs::remove_all(tmp);
+  std::printf("\n(steps_ratio, rtf_ratio: the old default, regularized at v_slip 0.01, over stiction)\n");
+  for (const std::string& k : keys) std::printf("%s\n", k.c_str());
+  return 0;
+}
+
 // Wall time of one 800x600 snapshot (scene view, OSMesa render with 2x2 supersampling, PNG
 // file) of the full contact scene: Panda, wall and hand, set up by hand_wall_press.lua.
 int BenchRender() {
@@ -647,6 +711,10 @@ const Benchmark kBenchmarks[] = {
      "real-time factor of the Panda pressing a spring-mounted hand into the wall,\n"
      "        next to the same run without contact and on the human's hand",
      BenchContact},
+    {"friction",
+     "peak and steady contact force, steps and RTF of the shipped contact scripts\n"
+     "        under each friction model, against regularized friction at v_slip 1e-4",
+     BenchFriction},
     {"obb",
      "ns per OBB pair of the SAT distance approximation (d~min + d~max) next to\n"
      "        FCL's box-box distance, on the thesis' 10000 random pairs",

@@ -6,7 +6,7 @@
 // 1e-8, steps <= 10 us). Variants: RungeKuttaMerson and SemiExplicitEuler2 under error control,
 // with the control step's reinitialize as the simulator does it and with the last predicted
 // step size handed over to the next interval; SemiExplicitEuler at a fixed step with 1, 4 and
-// 10 substeps per control step.
+// 10 substeps per control step. Friction is the regularized model (engine/contact/README.md).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -69,7 +69,11 @@ Outcome RunVariant(const Variant& v, double duration, bool with_wall) {
   wall.material.dissipation = 0.5;
   std::vector<contact::EnvironmentPart> parts;
   if (with_wall) parts.push_back(wall);
-  const contact::ContactModel contacts(plant, parts, {}, contact::ContactOptions{}, matter, &forces);
+  // Regularized friction: the stiff case these integrators are compared on (with stiction,
+  // the default, the loop would also call ContactModel::UpdateStiction after every step).
+  contact::ContactOptions contact_options;
+  contact_options.friction_model = contact::FrictionModel::kRegularized;
+  const contact::ContactModel contacts(plant, parts, {}, contact_options, matter, &forces);
   SimTK::State state = system.realizeTopology();
   const int n = 7;
   const double pi = std::acos(-1.0);

@@ -62,4 +62,22 @@ Eigen::Vector3d CalcFrictionForce(double mu, double f_n, const Eigen::Vector3d& 
   return -mu * f_n / std::sqrt(speed2 + v_slip * v_slip) * v_t;
 }
 
+Eigen::Vector3d CalcStictionForce(double mu, double f_n, const Eigen::Vector3d& s_t,
+                                  const Eigen::Vector3d& v_t, double k_t, double c_t) {
+  if (f_n <= 0 || mu <= 0) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d f_t = -(k_t * s_t + c_t * v_t);
+  const double limit = mu * f_n, norm2 = f_t.squaredNorm();
+  return norm2 > limit * limit ? Eigen::Vector3d(f_t * (limit / std::sqrt(norm2))) : f_t;
+}
+
+void CalcStictionGains(const Material& m, double depth, double ratio, double* k_t, double* c_t) {
+  if (!(depth > 0)) {
+    *k_t = *c_t = 0;
+    return;
+  }
+  const double power = m.exponent == 1.0 ? 1.0 : std::pow(depth, m.exponent - 1);
+  *k_t = ratio * m.exponent * m.stiffness * power;
+  *c_t = ratio * m.dissipation * m.stiffness * power * depth;
+}
+
 }  // namespace clampsim::contact

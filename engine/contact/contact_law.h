@@ -2,7 +2,7 @@
 // The compliant contact law (thesis Sec. 2.2.1: the environment as a spring k_e): a normal force
 // from penetration depth and its rate, Hunt-Crossley style, f_n = k d^n (1 + c ddot), with the
 // linear case n = 1 giving the ISO/TS 15066 effective spring F = k_eff * compression; and
-// regularized Coulomb friction. Geometry (depth, normal, point) comes from the collision module.
+// Coulomb friction, regularized or with elastic stiction. Geometry (depth, normal, point) comes from the collision module.
 #include <string>
 
 #include <Eigen/Core>
@@ -31,5 +31,24 @@ double CalcNormalForce(const Material& m, double depth, double depth_rate);
 // f_t = -mu f_n v_t / sqrt(|v_t|^2 + v_slip^2), smooth and bounded by mu f_n.
 Eigen::Vector3d CalcFrictionForce(double mu, double f_n, const Eigen::Vector3d& v_t,
                                   double v_slip);
+
+// Coulomb friction with elastic stiction: a tangential spring-damper on the stretch s_t of the
+// contact since it stuck (tangential, m) and the sliding velocity v_t, capped at the Coulomb
+// limit: f_t = -(k_t s_t + c_t v_t), scaled down to |f_t| = mu f_n where it would exceed it.
+// A stuck contact holds without creeping, and the force is no stiffer than k_t and c_t.
+Eigen::Vector3d CalcStictionForce(double mu, double f_n, const Eigen::Vector3d& s_t,
+                                  const Eigen::Vector3d& v_t, double k_t, double c_t);
+
+// The tangential stiffness and damping of a stuck contact of material m at depth d > 0: the
+// normal law's own impedance times `ratio`, k_t = ratio dF/dd = ratio n k d^(n-1) and
+// c_t = ratio c k d^n (the Hunt-Crossley damping coefficient of the normal force at that
+// depth), so the tangential damping ratio is sqrt(ratio) times the normal one. A stuck
+// contact slips after a stretch of mu d / (n ratio). The ratio is a penalty, not a tissue
+// property: an elastic contact's tangential stiffness is of the normal one's order (Mindlin:
+// 2(1 - nu) / (2 - nu), about 0.7-1), but at ratio 1 the stretch before slip (half the depth at
+// mu = 0.5) visibly changes the forces of a clamp; at 10 the tangential modes are about 3x
+// faster than the normal ones, which explicit integrators still resolve at the control period
+// (engine/contact/README.md "Friction" has the measurements).
+void CalcStictionGains(const Material& m, double depth, double ratio, double* k_t, double* c_t);
 
 }  // namespace clampsim::contact

@@ -62,7 +62,10 @@ struct ContactModel::Impl {
     int first_slot = 0;
     std::vector<std::string> areas;  // body-area ids, empty: one material, no area
     const std::function<int(const Eigen::Vector3d&)>* area_at = nullptr;  // null: area 0
+    int unit = 0;  // the geom's contact unit: one per compound, else one per geom
   };
+  int num_units = 0;
+  std::vector<int> compound_unit;  // unit of each compound id
   std::vector<Geom> geoms;
   std::vector<BodyPartGeometry> body_parts;  // owns the area_at functions geoms point to
   std::vector<Material> materials;           // per slot
@@ -78,7 +81,23 @@ struct ContactModel::Impl {
     Eigen::Vector3d f_C_W;
     SimTK::MobilizedBodyIndex body_a, body_b;
     SimTK::Vec3 p_A, p_B;  // contact point in each body's frame
+    int key;               // the pair of contact units, for its stiction anchor
+    Eigen::Vector3d s_t;   // stiction stretch, W (zero without an anchor or with regularized)
+    double k_t;            // stiction stiffness, N/m
   };
+  // Stiction anchors (FrictionModel::kStiction): per touching pair of units, the material
+  // points of both bodies whose offset is the pair's stretch, sorted by key.
+  struct Anchor {
+    int key;
+    SimTK::Vec3 a_A, a_B;  // in the frames of body a and body b
+  };
+  std::vector<Anchor> anchors, next_anchors;
+
+  const Anchor* FindAnchor(int key) const {
+    const auto it = std::lower_bound(anchors.begin(), anchors.end(), key,
+                                     [](const Anchor& a, int k) { return a.key < k; });
+    return it != anchors.end() && it->key == key ? &*it : nullptr;
+  }
   // Scratch of Evaluate, grown once to the scene's size: the force path does not allocate.
   mutable std::vector<ContactPatch> patches;
   mutable std::vector<Evaluated> evaluated;
@@ -98,6 +117,13 @@ struct ContactModel::Impl {
     g.X_BG = X_BG;
     g.moving = moving;
     g.first_slot = static_cast<int>(materials.size());
+    if (compound >= 0) {
+      if (compound >= static_cast<int>(compound_unit.size())) compound_unit.resize(compound + 1, -1);
+      if (compound_unit[compound] < 0) compound_unit[compound] = num_units++;
+      g.unit = compound_unit[compound];
+    } else {
+      g.unit = num_units++;
+    }
     if (part && !part->areas.empty()) {
       g.areas = part->areas;
       materials.insert(materials.end(), part->area_materials.begin(), part->area_materials.end());
@@ -174,7 +200,22 @@ struct ContactModel::Impl {
       const double depth_rate = -v.dot(patch.n_W);
       const double f_n = CalcNormalForce(m, patch.depth, depth_rate);
       const Eigen::Vector3d v_t = v - v.dot(patch.n_W) * patch.n_W;
-      const Eigen::Vector3d f_t = CalcFrictionForce(m.friction, f_n, v_t, options.v_slip);
+      e.key = a.unit * num_units + b.unit;
+      e.s_t.setZero();
+      e.k_t = 0;
+      Eigen::Vector3d f_t;
+      if (options.friction_model == FrictionModel::kStiction) {
+        double c_t = 0;
+        CalcStictionGains(m, patch.depth, options.stiction_ratio, &e.k_t, &c_t);
+        if (const Anchor* anchor = FindAnchor(e.key)) {
+          const Eigen::Vector3d s_W = ToEigen(body_a.findStationLocationInGround(s, anchor->a_A) -
+                                              body_b.findStationLocationInGround(s, anchor->a_B));
+          e.s_t = s_W - s_W.dot(patch.n_W) * patch.n_W;
+        }
+        f_t = CalcStictionForce(m.friction, f_n, e.s_t, v_t, e.k_t, c_t);
+      } else {
+        f_t = CalcFrictionForce(m.friction, f_n, v_t, options.v_slip);
+      }
       e.normal_force = f_n;
       e.f_C_W = f_n * patch.n_W + f_t;
       evaluated.push_back(e);
@@ -200,10 +241,34 @@ struct ContactModel::Impl {
     return r;
   }
 
-  // k d^(n+1) / (n+1) of a pair.
+  // k d^(n+1) / (n+1) of a pair, and its stiction spring's k_t |s_t|^2 / 2 up to what the
+  // Coulomb limit holds.
   double ElasticEnergy(const Evaluated& e) const {
     const Material& m = combined[e.pair];
-    return m.stiffness * std::pow(e.patch.depth, m.exponent + 1) / (m.exponent + 1);
+    double energy = m.stiffness * std::pow(e.patch.depth, m.exponent + 1) / (m.exponent + 1);
+    if (e.k_t > 0) {
+      const double f_spring = std::min(e.k_t * e.s_t.norm(), m.friction * e.normal_force);
+      energy += f_spring * f_spring / (2 * e.k_t);
+    }
+    return energy;
+  }
+
+  // The anchors of the touching pairs at s (ContactModel::UpdateStiction).
+  void UpdateAnchors(const SimTK::State& s) {
+    next_anchors.clear();
+    for (const Evaluated& e : Evaluate(s)) {
+      if (!(e.normal_force > 0)) continue;
+      const double limit = combined[e.pair].friction * e.normal_force;
+      Eigen::Vector3d s_t = e.s_t;
+      const double stretch = s_t.norm();
+      if (e.k_t * stretch > limit) s_t *= limit / (e.k_t * stretch);  // slipped
+      const SimTK::MobilizedBody& body_b = matter->getMobilizedBody(e.body_b);
+      next_anchors.push_back(
+          {e.key, e.p_A, body_b.findStationAtGroundPoint(s, ToVec3(e.patch.p_WC - s_t))});
+    }
+    std::sort(next_anchors.begin(), next_anchors.end(),
+              [](const Anchor& x, const Anchor& y) { return x.key < y.key; });
+    anchors.swap(next_anchors);
   }
 };
 
@@ -255,6 +320,8 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
   im.options = options;
   options.robot_material.Validate("robot contact material");
   if (!(options.v_slip > 0)) throw Error("contact: v_slip must be > 0 m/s");
+  if (!(options.stiction_ratio > 0) || !std::isfinite(options.stiction_ratio))
+    throw Error("contact: stiction_ratio must be a finite number > 0");
   const robot::RobotDescription& d = robot.description();
   int next_compound = 0;
   for (size_t l = 0; l < d.links.size(); ++l) {
@@ -333,5 +400,9 @@ std::vector<PairReport> ContactModel::CalcContacts(const SimTK::State& state) co
 }
 
 const std::vector<EnvironmentPart>& ContactModel::parts() const { return impl_->parts; }
+
+void ContactModel::UpdateStiction(const SimTK::State& state) {
+  if (impl_->options.friction_model == FrictionModel::kStiction) impl_->UpdateAnchors(state);
+}
 
 }  // namespace clampsim::contact

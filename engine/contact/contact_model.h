@@ -65,6 +65,12 @@ struct PairReport {
   std::string body_area;  // the body part's area at p_WC (BodyPartGeometry::areas); "" if none
 };
 
+// How friction holds a contact below its Coulomb limit (contact_law.h).
+enum class FrictionModel {
+  kRegularized,  // f_t = -mu f_n v_t / sqrt(|v_t|^2 + v_slip^2): creeps at about v_slip
+  kStiction,     // an elastic anchor per touching pair: sticks, slips at mu f_n
+};
+
 struct ContactOptions {
   // The robot's link covers. Assumption: hard plastic, 1e6 N/m, so that the softer partner
   // (a body part, foam, a padded wall) sets the stiffness of a pair.
@@ -74,10 +80,14 @@ struct ContactOptions {
     m.dissipation = 0.5;
     return m;
   }();
-  // Friction regularization (contact_law.h), m/s. Below the friction limit a contact creeps
-  // at about this speed instead of sticking; smaller values stick better but make the
-  // friction force stiff (mu f_n / v_slip), so the integrator takes smaller steps.
+  // Friction regularization of FrictionModel::kRegularized (contact_law.h), m/s. Below the
+  // friction limit a contact creeps at about this speed instead of sticking; smaller values
+  // stick better but make the friction force stiff (mu f_n / v_slip), so the integrator takes
+  // smaller steps.
   double v_slip = 1e-2;
+  FrictionModel friction_model = FrictionModel::kStiction;
+  // Stiction's tangential stiffness over the normal law's (contact_law.h CalcStictionGains).
+  double stiction_ratio = 10;
   // Pairs never checked, by name (a robot link, a body part or an environment part each).
   std::vector<std::pair<std::string, std::string>> excluded_pairs;
 };
@@ -95,6 +105,13 @@ class ContactModel {
   // Every touching pair at a state realized to Velocity, in a deterministic order.
   std::vector<PairReport> CalcContacts(const SimTK::State& state) const;
   const std::vector<EnvironmentPart>& parts() const;
+
+  // With FrictionModel::kStiction, after each control step, on its end state (realized to
+  // Velocity): every touching pair sticks where it is now, with its stretch kept (slipped
+  // pairs keep only the stretch the Coulomb limit holds), and pairs no longer touching forget
+  // theirs. Within a control step the anchors stay fixed, so the force is a function of the
+  // state for the integrator. Does nothing with the regularized model.
+  void UpdateStiction(const SimTK::State& state);
 
   struct Impl;  // internal; shared with the Simbody force element
 

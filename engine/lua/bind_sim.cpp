@@ -165,13 +165,44 @@ int l_robot(lua_State* L) {
     options.control_period = sim->options().dt;
     if (lua_getfield(L, 3, "base") == LUA_TTABLE) options.X_WB = ReadPose(L, -1, ctx + " base");
     lua_pop(L, 1);
-    if (lua_getfield(L, 3, "contact") == LUA_TTABLE) {
-      contact::ContactOptions contact_options;
-      contact_options.v_slip = OptRangeField(L, -1, "v_slip", contact_options.v_slip, 0,
-                                             std::numeric_limits<double>::max(), true,
-                                             ctx + " contact");
+    // The friction model and its option: the contact table's, or --set's (which win, as
+    // --set integrator does), so that a shipped script can be run under either model.
+    contact::ContactOptions contact_options;
+    const bool has_contact = lua_getfield(L, 3, "contact") == LUA_TTABLE;
+    const int contact_table = lua_gettop(L);
+    std::string friction_model =
+        has_contact ? OptStringField(L, contact_table, "friction_model", "stiction", ctx + " contact")
+                    : "stiction";
+    ScriptContext& context = GetContext(L);
+    auto from_set = [&](const char* key) {
+      context.used_sets.insert(key);
+      return context.sets[key];
+    };
+    if (context.sets.count("friction_model")) friction_model = from_set("friction_model");
+    if (friction_model == "regularized")
+      contact_options.friction_model = contact::FrictionModel::kRegularized;
+    else if (friction_model != "stiction")
+      throw Error(ctx + " contact: friction_model = '" + friction_model +
+                  "' is unknown (known: stiction, regularized)");
+    const bool stiction = contact_options.friction_model == contact::FrictionModel::kStiction;
+    const double kHuge = std::numeric_limits<double>::max();
+    for (const auto& [key, value, applies] :
+         {std::tuple{"v_slip", &contact_options.v_slip, !stiction},
+          std::tuple{"stiction_ratio", &contact_options.stiction_ratio, stiction}}) {
+      const bool given = (has_contact && HasField(L, contact_table, key)) || context.sets.count(key);
+      if (given && !applies)
+        throw Error((context.sets.count(key) ? "--set " + std::string(key) : ctx + " contact: " + key) +
+                    " applies only to friction_model = '" + (stiction ? "regularized" : "stiction") +
+                    "' (friction_model is '" + friction_model + "')");
+      if (has_contact) *value = OptRangeField(L, contact_table, key, *value, 0, kHuge, true, ctx + " contact");
+      *value = SetOr(context, key, *value);
+      CheckRange(*value, 0, kHuge, true, ctx + " contact: " + key);
+    }
+    if (has_contact) {
       contact_options.robot_material =
-          ReadMaterial(L, -1, ctx + " contact", {"v_slip", "exclude"});
+          ReadMaterial(L, contact_table, ctx + " contact",
+                       {"v_slip", "exclude", "friction_model", "stiction_ratio"},
+                       contact_options.robot_material);
       if (lua_getfield(L, -1, "exclude") == LUA_TTABLE) {
         for (int i = 1; i <= static_cast<int>(lua_rawlen(L, -1)); ++i) {
           lua_rawgeti(L, -1, i);
@@ -184,8 +215,8 @@ int l_robot(lua_State* L) {
         }
       }
       lua_pop(L, 1);
-      sim->SetContactOptions(contact_options);
     }
+    sim->SetContactOptions(contact_options);
     lua_pop(L, 1);
 
     const robot::RobotDescription description = robot::LoadUrdf(urdf);
@@ -206,7 +237,6 @@ int l_robot(lua_State* L) {
     if (lua_getfield(L, 3, "noise") == LUA_TTABLE) {
       CheckKeys(L, -1, {"q", "qdot", "theta", "tau_J"}, ctx + " noise");
       sim::SensorNoise noise;
-      const double kHuge = std::numeric_limits<double>::max();
       noise.q = OptRangeField(L, -1, "q", 0, 0, kHuge, false, ctx + " noise");
       noise.qdot = OptRangeField(L, -1, "qdot", 0, 0, kHuge, false, ctx + " noise");
       noise.theta = OptRangeField(L, -1, "theta", 0, 0, kHuge, false, ctx + " noise");

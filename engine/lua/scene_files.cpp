@@ -44,8 +44,9 @@ Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
 }
 
 contact::Material ReadMaterial(lua_State* L, int index, const std::string& ctx,
-                               std::vector<std::string> keys) {
-  contact::Material m;
+                               std::vector<std::string> keys,
+                               const contact::Material& defaults) {
+  contact::Material m = defaults;
   keys.insert(keys.end(), {"stiffness", "exponent", "dissipation", "friction"});
   CheckKeys(L, index, keys, ctx);
   m.stiffness = OptNumberField(L, index, "stiffness", m.stiffness, ctx);

@@ -15,9 +15,11 @@ namespace clampsim::lua {
 // {xyz = {x, y, z}, rpy = {roll, pitch, yaw}} (fixed axes X, Y, Z, as URDF).
 Eigen::Isometry3d ReadPose(lua_State* L, int index, const std::string& ctx);
 Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy);
-// {stiffness, exponent, dissipation, friction}; `keys` are further fields the table may hold.
+// {stiffness, exponent, dissipation, friction}, each absent field taken from `defaults`;
+// `keys` are further fields the table may hold.
 contact::Material ReadMaterial(lua_State* L, int index, const std::string& ctx,
-                               std::vector<std::string> keys = {});
+                               std::vector<std::string> keys = {},
+                               const contact::Material& defaults = {});
 // Exactly one of box, sphere, cylinder, capsule, plane, mesh.
 contact::Shape ReadShape(lua_State* L, int index, const std::string& where);
 contact::EnvironmentPart ReadPart(lua_State* L, int index, const std::string& ctx);

@@ -55,6 +55,7 @@ class SceneAssembly {
   const robot::Robot& robot() const;  // throws Error when there is none
   const robot::RigidModel& model() const;
   const contact::ContactModel* contact() const { return contact_.get(); }
+  contact::ContactModel* upd_contact() { return contact_.get(); }
   const std::vector<contact::EnvironmentPart>& environment() const { return parts_; }
   const std::vector<BodyPartSpec>& body_parts() const { return body_parts_; }
   const std::vector<scene::Zone>& zones() const { return zones_; }

@@ -664,6 +664,8 @@ void Simulation::Integrate(const Eigen::VectorXd& tau) {
     if (!budget.empty()) throw DivergenceError(budget);
     throw;
   }
+  // Stiction anchors move between control steps only: within one the force is the state's.
+  if (contact::ContactModel* c = im.scene.upd_contact()) c->UpdateStiction(im.integrator->getState());
   ++im.step;
   im.contacts_valid = false;
 }
@@ -709,6 +711,8 @@ void Simulation::StartIntegrator() {
   SimTK::State& s0 = im.scene.upd_default_state();
   s0.setTime(time());
   im.integrator->initialize(s0);
+  // Contacts touching at the start stick from the start.
+  if (contact::ContactModel* c = im.scene.upd_contact()) c->UpdateStiction(im.integrator->getState());
   im.contacts_valid = false;
   im.wall_start = Clock::now();
   im.last_progress = im.wall_start;

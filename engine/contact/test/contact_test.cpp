@@ -55,6 +55,39 @@ TEST(ContactLawTest, SeriesCombinationIsExact) {
   EXPECT_NEAR(CalcNormalForce(h, d_total, 0), F, 1e-9);
 }
 
+// Tests elastic stiction against its closed form: a spring-damper on the stretch below the
+// Coulomb limit, exactly mu f_n along the same direction above it, nothing without a normal
+// force; and the gains against the normal law's own derivative.
+TEST(ContactLawTest, StictionMatchesClosedForm) {
+  const Eigen::Vector3d s_t(1e-5, -2e-5, 0), v_t(0.01, 0, 0);
+  const double mu = 0.5, f_n = 100, k_t = 1e6, c_t = 50;
+  const Eigen::Vector3d below = CalcStictionForce(mu, f_n, s_t, v_t, k_t, c_t);
+  EXPECT_TRUE(below.isApprox(-(k_t * s_t + c_t * v_t), 1e-15));
+  const Eigen::Vector3d far = 100 * s_t;  // |k_t s_t| = 2236 N > mu f_n = 50 N
+  const Eigen::Vector3d above = CalcStictionForce(mu, f_n, far, v_t, k_t, c_t);
+  EXPECT_NEAR(above.norm(), mu * f_n, 1e-12);
+  const Eigen::Vector3d trial = -(k_t * far + c_t * v_t);
+  EXPECT_NEAR(above.dot(trial.normalized()), mu * f_n, 1e-12);
+  EXPECT_EQ(CalcStictionForce(mu, 0, far, v_t, k_t, c_t), Eigen::Vector3d::Zero());
+  EXPECT_EQ(CalcStictionForce(0, f_n, far, v_t, k_t, c_t), Eigen::Vector3d::Zero());
+
+  Material hertz;
+  hertz.stiffness = 1e6;
+  hertz.exponent = 1.5;
+  hertz.dissipation = 0.5;
+  const double d = 4e-3, h = 1e-9;
+  double k, c;
+  CalcStictionGains(hertz, d, 10, &k, &c);
+  const double dF_dd = (CalcNormalForce(hertz, d + h, 0) - CalcNormalForce(hertz, d - h, 0)) / (2 * h);
+  EXPECT_NEAR(k / (10 * dF_dd), 1.0, 1e-6);
+  // c_t is `ratio` times the Hunt-Crossley coefficient: the normal force's rate term per unit
+  // depth rate.
+  EXPECT_NEAR(c, 10 * (CalcNormalForce(hertz, d, 1.0) - CalcNormalForce(hertz, d, 0)), 1e-9);
+  CalcStictionGains(hertz, 0, 10, &k, &c);
+  EXPECT_EQ(k, 0);
+  EXPECT_EQ(c, 0);
+}
+
 // Tests that with dissipation >= 0 a dropped mass never rebounds higher than it fell
 // (integrated with a fine RK4 step): the law cannot create energy.
 TEST(ContactLawTest, BouncingNeverGainsEnergy) {

@@ -131,16 +131,17 @@ TEST(ContactSimTest, RestingDepthIsWeightOverStiffness) {
 }
 
 // Runs the block on the floor with gravity tilted by `angle` about y (a plane tilted the
-// other way) and returns how far it moved along x in 1 s.
-double SlideDistance(double angle, double mu) {
+// other way) and returns how far it moved along x in `duration` s.
+double SlideDistance(double angle, double mu, contact::FrictionModel model, double duration) {
   SimulationOptions options;
-  options.duration = 1.0;
+  options.duration = duration;
   options.gravity_W = 9.81 * Eigen::Vector3d(std::sin(angle), 0, -std::cos(angle));
   Simulation sim(options);
   sim.AddRobot(robot::LoadUrdf(BlockUrdf()), NoDrive(2), Rigid());
   contact::ContactOptions contact_options = RigidCovers();
   contact_options.robot_material.friction = mu;
-  contact_options.v_slip = 1e-3;  // sharp stiction for this test
+  contact_options.friction_model = model;
+  contact_options.v_slip = 1e-3;  // sharp regularization for this test
   sim.SetContactOptions(contact_options);
   sim.AddEnvironmentPart(Floor(1e5, 1.0, mu));
   // Start at rest on the floor at its equilibrium depth.
@@ -152,16 +153,35 @@ double SlideDistance(double angle, double mu) {
 }
 
 // Tests that a block on a tilted plane sticks below atan(mu) and slides above it, with the
-// sliding acceleration g (sin a - mu cos a).
+// sliding acceleration g (sin a - mu cos a), for both friction models. The acceleration is
+// taken from x at 0.5, 1 and 1.5 s, so the start (a stick spring stretching, an overshoot that
+// slips a little) does not enter it. Regularized friction creeps below atan(mu) at about v_slip
+// for good; stiction stops.
 TEST(ContactSimTest, BlockSticksBelowFrictionAngleAndSlidesAbove) {
   const double mu = 0.5, critical = std::atan(mu);
-  const double stick = SlideDistance(0.8 * critical, mu);
-  const double slide = SlideDistance(1.2 * critical, mu);
-  std::printf("below atan(mu): %.3g m in 1 s; above: %.3g m\n", stick, slide);
-  EXPECT_LT(std::abs(stick), 5e-3);  // regularized friction creeps at about v_slip
-  const double a = 1.2 * critical;
-  const double expected = 0.5 * 9.81 * (std::sin(a) - mu * std::cos(a));  // x = a t^2 / 2
-  EXPECT_NEAR(slide / expected, 1.0, 0.05);
+  const double a = 1.2 * critical, expected = 9.81 * (std::sin(a) - mu * std::cos(a));
+  for (const auto model : {contact::FrictionModel::kStiction, contact::FrictionModel::kRegularized}) {
+    const bool stiction = model == contact::FrictionModel::kStiction;
+    const char* name = stiction ? "stiction" : "regularized";
+    for (const double below : {0.8, 0.98}) {
+      const double x1 = SlideDistance(below * critical, mu, model, 1.0);
+      const double x2 = SlideDistance(below * critical, mu, model, 1.5);
+      std::printf("%s at %.2f atan(mu): %.3g m in 1 s, %.3g m/s after\n", name, below, x1,
+                  (x2 - x1) / 0.5);
+      // Stiction's stretch before slip is mu d / ratio, 5 um: a creep of 1 um/s shows.
+      if (stiction) {
+        EXPECT_LT(std::abs(x2 - x1) / 0.5, 1e-6) << name << " at " << below;
+      } else if (below == 0.98) {
+        EXPECT_GT(std::abs(x2 - x1) / 0.5, 1e-5) << "regularized creeps";
+      }
+      EXPECT_LT(std::abs(x1), stiction ? 2e-4 : 5e-3);
+    }
+    const double x05 = SlideDistance(a, mu, model, 0.5), x10 = SlideDistance(a, mu, model, 1.0),
+                 x15 = SlideDistance(a, mu, model, 1.5);
+    const double accel = (x15 - 2 * x10 + x05) / (0.5 * 0.5);
+    std::printf("%s above: %.4g m/s^2 (Coulomb %.4g)\n", name, accel, expected);
+    EXPECT_NEAR(accel / expected, 1.0, 0.01) << name;
+  }
 }
 
 // Tests that environment parts are validated and named.
