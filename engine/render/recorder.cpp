@@ -37,12 +37,11 @@ bool IsEvent(SnapshotTrigger t) {
   return t == SnapshotTrigger::kContact || t == SnapshotTrigger::kPeakForce;
 }
 
-// The body parts an event tracks: the one asked for, else every body part, else (a scene
-// without body parts) all contacts summed under "".
+// The parts an event tracks: the one asked for, else every body part and human segment
+// geometry, else (a scene without either) all contacts summed under "".
 std::vector<std::string> Candidates(const sim::Simulation& sim, const std::string& part) {
   if (!part.empty()) return {part};
-  std::vector<std::string> out;
-  for (const sim::BodyPartSpec& b : sim.body_parts()) out.push_back(b.name);
+  std::vector<std::string> out = BodyPartNames(sim);
   if (out.empty()) out.push_back("");
   return out;
 }
@@ -161,17 +160,23 @@ std::string ExpandTime(const std::string& file, double t) {
 
 void CheckSnapshotPart(const sim::Simulation& sim, const std::string& part,
                        const std::string& context) {
-  std::string bodies, env;
-  for (const sim::BodyPartSpec& b : sim.body_parts()) {
-    if (b.name == part) return;
-    bodies += (bodies.empty() ? "" : ", ") + b.name;
-  }
-  for (const contact::EnvironmentPart& e : sim.environment()) {
-    if (e.name == part) return;
-    env += (env.empty() ? "" : ", ") + e.name;
-  }
-  throw Error(context + ": part = '" + part + "': no body part or environment part of that " +
-              "name (body parts: " + (bodies.empty() ? "none" : bodies) +
+  auto list = [&part](const std::vector<std::string>& names, std::string* out) {
+    for (const std::string& n : names) {
+      if (n == part) return true;
+      *out += (out->empty() ? "" : ", ") + n;
+    }
+    return false;
+  };
+  std::vector<std::string> body_parts, human_parts, env_parts;
+  for (const sim::BodyPartSpec& b : sim.body_parts()) body_parts.push_back(b.name);
+  const std::vector<std::string> all = BodyPartNames(sim);
+  human_parts.assign(all.begin() + body_parts.size(), all.end());
+  for (const contact::EnvironmentPart& e : sim.environment()) env_parts.push_back(e.name);
+  std::string bodies, human, env;
+  if (list(body_parts, &bodies) || list(human_parts, &human) || list(env_parts, &env)) return;
+  throw Error(context + ": part = '" + part + "': no body part, human segment geometry or " +
+              "environment part of that name (body parts: " + (bodies.empty() ? "none" : bodies) +
+              (sim.human() ? "; human segment geometries: " + human : "") +
               "; environment parts: " + (env.empty() ? "none" : env) +
               "; add the part before sim:snapshot)");
 }

@@ -26,6 +26,7 @@ struct SnapshotSpec {
 enum class SnapshotTrigger {
   kAt,         // once at the first step t_k >= time
   kEvery,      // every period s; "{t}" in the file name becomes the time in ms
+  // Body parts here include the human's segment geometries (BodyPartNames).
   kContact,    // the first step with a force on the part (or any body part)
   kPeakForce,  // the step of the largest force on the part (or the body part with the largest)
   kClamp,      // the first step the clamp monitor flags a link
@@ -43,8 +44,8 @@ struct Rendered {
 std::string OutputPath(const sim::Simulation& sim, const std::string& file);
 // "{t}" in a file name becomes the time in ms, zero padded, so periodic snapshots sort.
 std::string ExpandTime(const std::string& file, double t);
-// Throws clampsim::Error naming `context` unless `part` is a body part or an environment part
-// of the scene now, listing both.
+// Throws clampsim::Error naming `context` unless `part` is a body part, a human segment
+// geometry or an environment part of the scene now, listing them.
 void CheckSnapshotPart(const sim::Simulation& sim, const std::string& part,
                        const std::string& context);
 

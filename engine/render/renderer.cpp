@@ -133,8 +133,8 @@ Camera NamedCamera(const std::string& name, const SceneView& view, double fov_de
   c.target = centre;
   Eigen::Vector3d dir;
   if (name == "auto") {
-    // The end-effector, the body parts and the contacts; without any of them (a scene with
-    // no robot or body part) the iso view.
+    // The end-effector, the body parts, the human and the contacts; without any of them (a
+    // scene with no robot, body part or human) the iso view.
     Eigen::Vector3d f_lo, f_hi;
     if (!FocusBounds(view, &f_lo, &f_hi)) return NamedCamera("iso", view, fov_deg);
     return FocusCamera(f_lo, f_hi, fov_deg);

@@ -24,8 +24,9 @@ struct Camera {
 // Named cameras framing every bounded item of the view: "front" (from +x), "side" (from -y),
 // "top" (from +z, image up = +x), "iso" (from (-0.5, -1, 0.7): over the robot's right
 // shoulder, so a wall in front of the robot does not hide it). "auto" looks from the iso
-// direction at the focus items only (end-effector, body parts, contacts; FocusBounds) with a
-// 30% margin, so a contact fills the frame rather than a few pixels of a whole wall.
+// direction at the focus items only (end-effector, body parts, the human, contacts;
+// FocusBounds) with a 30% margin, so a contact fills the frame rather than a few pixels of a
+// whole wall.
 Camera NamedCamera(const std::string& name, const SceneView& view, double fov_deg = 35);
 // The "auto" framing of the box [lo, hi] (e.g. the union of a video's frames' focus boxes).
 Camera FocusCamera(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double fov_deg = 35);

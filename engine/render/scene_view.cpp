@@ -23,7 +23,7 @@ const Eigen::Vector4d kRobotColour(0.92, 0.92, 0.90, 1);
 const Eigen::Vector4d kGhostColour(0.20, 0.75, 0.30, 0.35);
 const Eigen::Vector4d kEnvironmentColour(0.72, 0.68, 0.60, 1);
 const Eigen::Vector4d kFloorColour(0.55, 0.57, 0.60, 1);
-const Eigen::Vector4d kBodyPartColour(0.93, 0.72, 0.58, 1);
+const Eigen::Vector4d kSkinColour(0.93, 0.72, 0.58, 1);  // body parts and the human
 const Eigen::Vector4d kZoneColour(0.25, 0.45, 0.95, 0.22);
 const Eigen::Vector4d kContactColour(0.90, 0.10, 0.10, 1);
 const Eigen::Vector4d kClampColour(0.95, 0.45, 0.05, 0.8);
@@ -132,6 +132,15 @@ void AddRobot(const sim::Simulation& sim, const Eigen::VectorXd& q, const Eigen:
   }
 }
 
+std::vector<std::string> BodyPartNames(const sim::Simulation& sim) {
+  std::vector<std::string> names;
+  for (const sim::BodyPartSpec& b : sim.body_parts()) names.push_back(b.name);
+  if (const sim::HumanSpec* h = sim.human())
+    for (const human::Segment& seg : h->model.segments)
+      for (const human::SegmentGeometry& g : seg.geometries) names.push_back(g.name);
+  return names;
+}
+
 double ContactForceOn(const std::vector<contact::PairReport>& contacts, const std::string& name) {
   if (name.empty()) {
     double f = 0;
@@ -151,6 +160,9 @@ SceneFrame CaptureFrame(sim::Simulation& sim, const Overlays& overlays,
   if (sim.has_robot()) frame.q = sim.q();
   for (const sim::BodyPartSpec& b : sim.body_parts())
     frame.p_WP.push_back(sim.BodyPartPosition(b.name));
+  if (const sim::HumanSpec* h = sim.human())
+    for (const human::Segment& seg : h->model.segments)
+      frame.X_WS.push_back(sim.HumanSegmentPose(seg.name));
   frame.contacts = contacts ? *contacts : sim.Contacts();
   if (overlays.clamp && sim.clamp_monitor() != nullptr) {
     const sim::ClampMonitor& m = *sim.clamp_monitor();
@@ -184,9 +196,28 @@ SceneView BuildSceneView(const sim::Simulation& sim, const SceneFrame& frame,
     const sim::BodyPartSpec& b = sim.body_parts()[i];
     Eigen::Isometry3d X_WP = b.X_WP;  // sprung parts translate only
     if (i < frame.p_WP.size()) X_WP.translation() = frame.p_WP[i];
-    DrawItem d{ShapeMesh(b.item.shape), X_WP, kBodyPartColour};
+    DrawItem d{ShapeMesh(b.item.shape), X_WP, kSkinColour};
     d.focus = true;
     view.items.push_back(d);
+  }
+  if (const sim::HumanSpec* h = sim.human()) {
+    // Every segment geometry at its segment's pose (the rest pose in a frame without them).
+    const std::vector<human::Segment>& segments = h->model.segments;
+    const std::vector<Eigen::Isometry3d> rest =
+        frame.X_WS.size() == segments.size() ? std::vector<Eigen::Isometry3d>()
+                                             : human::RestPoses(h->model);
+    for (size_t i = 0; i < segments.size(); ++i) {
+      const Eigen::Isometry3d X_WS = rest.empty() ? frame.X_WS[i] : h->X_WH * rest[i];
+      for (const human::SegmentGeometry& g : segments[i].geometries) {
+        // Generated meshes (head, trunk) hold their surface in the model, not in a file.
+        MeshPtr mesh = g.shape.type == contact::ShapeType::kMesh
+                           ? std::make_shared<TriangleMesh>(g.mesh)
+                           : ShapeMesh(g.shape);
+        DrawItem d{std::move(mesh), X_WS * g.X_SG, kSkinColour};
+        d.focus = true;
+        view.items.push_back(d);
+      }
+    }
   }
   if (overlays.zones) {
     for (const scene::Zone& z : sim.zones())
@@ -247,12 +278,10 @@ SceneView BuildSceneView(const sim::Simulation& sim, const SceneFrame& frame,
     std::string run = fs::path(named).filename().string();
     if (run.empty()) run = fs::path(named).parent_path().filename().string();
     double force = 0;
-    if (sim.body_parts().empty()) {
-      force = ContactForceOn(frame.contacts, "");
-    } else {
-      for (const sim::BodyPartSpec& b : sim.body_parts())
-        force = std::max(force, ContactForceOn(frame.contacts, b.name));
-    }
+    const std::vector<std::string> parts = BodyPartNames(sim);
+    if (parts.empty()) force = ContactForceOn(frame.contacts, "");
+    for (const std::string& name : parts)
+      force = std::max(force, ContactForceOn(frame.contacts, name));
     char t[96];
     std::snprintf(t, sizeof t, "t = %.3f s  F = %.1f N", frame.t, force);
     view.label = std::string(t) + (run.empty() ? "" : "  " + run);

@@ -1,6 +1,7 @@
 #pragma once
-// What a snapshot draws, taken from a Simulation at one instant: every solid as a triangle
-// mesh with its world pose and colour, and the overlays asked for (zones, contacts with their
+// What a snapshot draws, taken from a Simulation at one instant: every solid (robot,
+// environment, body parts, the human's segment geometries) as a triangle mesh with its world
+// pose and colour, and the overlays asked for (zones, contacts with their
 // forces, the controller's joint target as a ghost robot). Building a view only reads the
 // simulation, so snapshots never change a run's results. A SceneFrame holds the varying part
 // of one instant (q, body-part positions, contacts, ...): frames are captured during a run
@@ -55,6 +56,7 @@ struct SceneFrame {
   double t = 0;
   Eigen::VectorXd q;                              // robot (empty: no robot)
   std::vector<Eigen::Vector3d> p_WP;              // parallel to sim.body_parts()
+  std::vector<Eigen::Isometry3d> X_WS;            // parallel to the human's segments
   std::vector<contact::PairReport> contacts;
   std::vector<std::pair<clamp::Obb, clamp::Obb>> danger_boxes;  // clamp monitor's pairs
   Eigen::VectorXd q_d;                            // controller's target (empty: none)
@@ -64,6 +66,10 @@ struct SceneFrame {
 SceneFrame CaptureFrame(sim::Simulation& sim, const Overlays& overlays,
                         const std::vector<contact::PairReport>* contacts = nullptr);
 
+// The names contacts give the body parts (PairReport::part of a robot link's contact): the
+// body parts', then the human's segment geometries' (pelvis, ..., forearm_r, fingers_r, ...).
+std::vector<std::string> BodyPartNames(const sim::Simulation& sim);
+
 // |sum of f_C_W| over the contacts on part `name` (the robot's force on it, as the logged
 // contact.<name>.force); an empty name sums every contact's |f_C_W|.
 double ContactForceOn(const std::vector<contact::PairReport>& contacts, const std::string& name);
@@ -72,9 +78,10 @@ double ContactForceOn(const std::vector<contact::PairReport>& contacts, const st
 // two links (the end-effector) are marked as focus when `focus_end_effector`.
 void AddRobot(const sim::Simulation& sim, const Eigen::VectorXd& q, const Eigen::Vector4d& rgba,
               SceneView* view, bool focus_end_effector = false);
-// Robot, environment and body parts of a frame, plus the overlays. The label, when asked for,
-// reads "t = 1.234 s  F = 52.1 N  <run>" (F: the largest force on a body part, or the summed
-// contact force without body parts).
+// Robot, environment, body parts and the human's segment geometries (skin-coloured, like the
+// body parts, and focus) of a frame, plus the overlays. The label, when asked for, reads
+// "t = 1.234 s  F = 52.1 N  <run>" (F: the largest force on a body part or human segment
+// geometry, or the summed contact force without either).
 SceneView BuildSceneView(const sim::Simulation& sim, const SceneFrame& frame,
                          const Overlays& overlays);
 // The same for the state now.

@@ -1,3 +1,4 @@
 clampsim_add_test(render_test SOURCES render_test.cpp LIBS clampsim_render)
 clampsim_add_test(render_plot_test SOURCES plot_test.cpp LIBS clampsim_render)
 clampsim_add_test(render_script_test SOURCES script_test.cpp LIBS clampsim_lua)
+clampsim_add_test(render_human_test SOURCES human_render_test.cpp LIBS clampsim_lua)

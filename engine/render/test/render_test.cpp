@@ -14,6 +14,7 @@
 #include "../../sim/test/panda_test_support.h"
 #include "common/error.h"
 #include "render/recorder.h"
+#include "render/test/recorder_test_support.h"
 #include "render/renderer.h"
 #include "render/scene_view.h"
 #include "sim/simulation.h"
@@ -303,18 +304,15 @@ TEST(Render, AutomaticArrowsFitTheFrameAndAreDepthTested) {
 // names each frame by its time, `contact` on the block keeps the first step of the block's
 // contact, and a contact snapshot on a part never touched is a warning of the run, not a file.
 TEST(Recorder, SchedulesDrawsAndWarns) {
-  const fs::path tmp = fs::temp_directory_path() / ("clampsim-recorder-" + std::to_string(getpid()));
-  fs::remove_all(tmp);
-  auto s = MakeScene();
-  Recorder recorder;
   SnapshotSpec spec;
   spec.width = kW;
   spec.height = kH;
   spec.camera_name = "iso";
-  auto file = [&](const std::string& name) {
-    spec.file = (tmp / name).string();
-    return spec;
-  };
+  const test::SnapshotFolder folder("clampsim-recorder", spec);
+  const fs::path& tmp = folder.dir;
+  auto file = [&](const std::string& name) { return folder.Spec(name); };
+  auto s = MakeScene();
+  Recorder recorder;
   recorder.AddSnapshot(*s, file("at.png"), SnapshotTrigger::kAt, 0.003, "");
   recorder.AddSnapshot(*s, file("every.png"), SnapshotTrigger::kEvery, 0.002, "");
   recorder.AddSnapshot(*s, file("block.png"), SnapshotTrigger::kContact, 0, "block");
@@ -326,8 +324,7 @@ TEST(Recorder, SchedulesDrawsAndWarns) {
   EXPECT_TRUE(fs::exists(tmp / "every_0000004.png"));
   EXPECT_TRUE(fs::exists(tmp / "block.png"));
   EXPECT_FALSE(fs::exists(tmp / "hand.png"));
-  std::map<std::string, Rendered> by_file;
-  for (const Rendered& r : recorder.rendered()) by_file[fs::path(r.file).filename().string()] = r;
+  std::map<std::string, Rendered> by_file = test::RenderedByFile(recorder);
   ASSERT_EQ(by_file.size(), 4u);
   EXPECT_EQ(by_file["at.png"].trigger, "at");
   EXPECT_DOUBLE_EQ(by_file["at.png"].t, 0.003);
@@ -342,7 +339,6 @@ TEST(Recorder, SchedulesDrawsAndWarns) {
   EXPECT_GT(recorder.render_seconds(), 0);
   EXPECT_EQ(s->render_seconds(), recorder.render_seconds());
   EXPECT_THROW(CheckSnapshotPart(*s, "elbow", "sim:snapshot"), Error);
-  fs::remove_all(tmp);
 }
 
 }  // namespace

@@ -219,8 +219,40 @@ assert(sim:render_time() > 0, "render_s not measured")
       "sim:environment('environments/wall.lua')\n"
       "sim:snapshot{ on = 'peak_force', part = 'head', file = 'a.png' }\n");
   const std::string message = Run(bad, "bad_part");
-  EXPECT_NE(message.find("part = 'head': no body part or environment part of that name (body "
-                         "parts: none; environment parts: "),
+  EXPECT_NE(message.find("part = 'head': no body part, human segment geometry or environment "
+                         "part of that name (body parts: none; environment parts: "),
+            std::string::npos)
+      << message;
+}
+
+// Tests that a script's snapshot draws the human (skin-coloured pixels), that part = a human
+// segment geometry is accepted, and that an unknown part lists the human's geometries.
+TEST_F(SnapshotScript, HumanSegmentsAreDrawnAndNamedAsParts) {
+  const std::string head =
+      "local sim = clampsim.new{ duration = 0.01 }\n"
+      "sim:robot('robots/panda/panda.urdf')\n"
+      "sim:environment('environments/wall.lua')\n"
+      "sim:human{ position = { -1.5, 0, -0.4 }, fixed_joints = { 'neck', 'shoulder_r', "
+      "'shoulder_l', 'elbow_r', 'elbow_l', 'wrist_r', 'wrist_l', 'hip_r', 'hip_l', 'knee_r', "
+      "'knee_l' } }\n";
+  const std::string ok = Write("human.lua", head +
+      "sim:snapshot{ at = 0, file = 'human.png', width = 160, height = 120, camera = 'iso' }\n"
+      "sim:snapshot{ on = 'peak_force', part = 'forearm_r', file = 'peak.png' }\n"
+      "sim:run()\n");
+  ASSERT_EQ(Run(ok, "human"), "");
+  const render::Image img = render::ReadPng((dir_ / "human" / "human.png").string());
+  int skin = 0;
+  for (size_t p = 0; p < img.rgb.size(); p += 3) {
+    const int r = img.rgb[p], g = img.rgb[p + 1], b = img.rgb[p + 2];
+    skin += r > 40 && r > g && g > b && r - b > 0.25 * r;
+  }
+  EXPECT_GT(skin, 100);
+  EXPECT_FALSE(fs::exists(dir_ / "human" / "peak.png"));  // never touched
+  const std::string message = Run(Write("bad_human_part.lua", head +
+      "sim:snapshot{ on = 'contact', part = 'trunk', file = 'a.png' }\n"), "bad_human_part");
+  EXPECT_NE(message.find("part = 'trunk': no body part, human segment geometry or environment "
+                         "part of that name (body parts: none; human segment geometries: "
+                         "pelvis, abdomen, thorax, head, neck, upper_arm_r, "),
             std::string::npos)
       << message;
 }

@@ -7,38 +7,19 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
-#include "lua/human_file.h"
-#include "lua/scene_files.h"
 #include "robot/robot_description.h"
 #include "sim/simulation.h"
+#include "sim/test/human_test_support.h"
 #include "sim/test/panda_test_support.h"
 
 namespace clampsim::sim {
 namespace {
 
-
-// The project's body-part database: regions and Table A.2 areas.
-const scene::BodyPartDatabase& Database() {
-  static const scene::BodyPartDatabase db = [] {
-    std::unique_ptr<lua_State, void (*)(lua_State*)> L(luaL_newstate(), lua_close);
-    luaL_openlibs(L.get());
-    return lua::LoadBodyPartDatabase(L.get(), std::string(CLAMPSIM_SOURCE_DIR) + "/bodyparts/database.lua");
-  }();
-  return db;
-}
-
 // A 50th percentile man standing 1.5 m behind the pusher (x = -1.5), facing +x.
 HumanSpec Person(const std::string& posture = "standing") {
   human::HumanOptions o;
   o.posture = posture;
-  HumanSpec spec;
-  spec.model = human::BuildHuman(
-      lua::LoadAnthropometryFile(std::string(CLAMPSIM_SOURCE_DIR) + "/bodyparts/human.lua"), o);
-  spec.X_WH.translation() << -1.5, 0, 0;
-  for (const auto& r : Database().regions()) spec.regions[r.name] = r;
-  for (const auto& a : Database().areas()) spec.areas[a.id] = a;
-  spec.mesh_dir = (std::filesystem::temp_directory_path() / "clampsim-human-test").string();
-  return spec;
+  return test::MakePerson(o, Eigen::Isometry3d(Eigen::Translation3d(-1.5, 0, 0)));
 }
 
 void AddScene(Simulation* sim, const HumanSpec& person) {
