@@ -94,6 +94,8 @@ return {
     palm_length = 0.55,       -- of hand length: wrist to the knuckles; the fingers are the rest
     hand_breadth = 0.45,      -- of hand length, across the knuckles (about 8.5 of 19 cm)
     hand_thickness = 0.16,    -- of hand length: the palm about 3 cm thick, the fingers 0.7 of it
+    thumb_length = 0.33,      -- of hand length: the thumb's root at the palm's edge to its tip (about 6 of 19 cm)
+    thumb_radius = 0.05,      -- of hand length: a thumb about 2 cm thick
     grip_axis = 0.4,          -- of hand length from the wrist: the grip axis of DIN's elbow-grip
     thorax_height = 0.45,     -- of the seat-to-shoulder height (thorax, abdomen, pelvis)
     abdomen_height = 0.25,

@@ -122,8 +122,9 @@ const std::vector<std::string>& ProportionNames() {
 const std::vector<std::string>& AssumptionNames() {
   static const std::vector<std::string> names = {
       "head_breadth",   "head_depth",    "neck_radius",   "palm_length",   "hand_breadth",
-      "hand_thickness", "grip_axis",     "thorax_height", "abdomen_height", "pelvis_height",
-      "thorax_depth",   "abdomen_depth", "pelvis_depth",  "heel"};
+      "hand_thickness", "thumb_length",  "thumb_radius",  "grip_axis",     "thorax_height",
+      "abdomen_height", "pelvis_height", "thorax_depth",  "abdomen_depth", "pelvis_depth",
+      "heel"};
   return names;
 }
 
@@ -537,6 +538,27 @@ HumanModel BuildHuman(const Anthropometry& t, const HumanOptions& o) {
       return 3;
     };
     hd.geometries.push_back(std::move(fingers));
+    // The thumb: a capsule in the palm's plane from the palm's thumb edge, 0.4 of the palm from
+    // the wrist, toward the fingertips and 30 degrees forward (assumption: a relaxed hand's
+    // thumb along the index finger), reaching thumb_length from its root. Its frame T: z from
+    // the root to the tip, y the palm's normal axis. Table A.2 has no thumb: its distal half
+    // takes the forefinger's areas (pad on the palm side, end joint on the back and sides),
+    // its base the thenar eminence (the thumb's ball) and the back of the hand.
+    const double thumb_r = A("thumb_radius") * hand_length;
+    const double thumb_axis = A("thumb_length") * hand_length - thumb_r;  // root to tip centre
+    const Eigen::Matrix3d R_ST = Eigen::AngleAxisd(kPi * 5 / 6, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Vector3d p_root(hand_breadth / 2 - thumb_r, 0, -0.4 * palm_length);
+    SegmentGeometry thumb = Geometry("thumb" + sfx, contact::Shape::Capsule(thumb_r, thumb_axis),
+                                     p_root + R_ST.col(2) * (thumb_axis / 2), "hands_and_fingers");
+    thumb.X_SG.linear() = R_ST;
+    thumb.areas = {"forefinger_pad" + dn, "forefinger_end_joint" + dn, "thenar_eminence",
+                   "back_of_hand" + dn};
+    thumb.area_at = [medial](const Eigen::Vector3d& q) {
+      const bool palmar = medial * q.y() > 0;
+      if (q.z() > 0) return palmar ? 0 : 1;
+      return palmar ? 2 : 3;
+    };
+    hd.geometries.push_back(std::move(thumb));
     h.segments.push_back(std::move(hd));
     // Thigh.
     Segment th = segment("thigh" + sfx, trunk, "hip" + sfx, JointType::kGimbal, R_gimbal,

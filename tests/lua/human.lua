@@ -10,7 +10,7 @@ for _, m in pairs(info.segment_masses) do sum = sum + m end
 clampsim.expect_near("segment masses sum to the body mass", sum, info.mass, 1e-9)
 clampsim.expect_near("body mass = BMI x stature^2", info.mass, 23.74 * 1.72 ^ 2, 1e-9)
 clampsim.expect_true("12 segments", #human:segments() == 12)
-clampsim.expect_true("19 geometries", #human:geometries() == 19)
+clampsim.expect_true("21 geometries", #human:geometries() == 21)
 local zones = sim:zones_from_human(human, { segments = { "hand_r", "forearm_r" }, margin = 0.03 })
 clampsim.expect_true("two zones", #zones == 2 and zones[1] == "human.hand_r")
 local hand = human:segment_pose("hand_r").xyz

@@ -140,7 +140,7 @@ TEST(HumanSimTest, UnknownNamesListTheValidOnes) {
 
 
 // Tests that a small probe touching each of ISO/TS 15066 Table A.2's 29 body areas on the
-// standing person is reported under that area (the right hand dominant).
+// standing person is reported under that area (the right hand dominant), and the thumbs'.
 TEST(HumanSimTest, ProbeOnEachAreaIsReportedUnderIt) {
   HumanSpec person = Person();
   person.overlap_tolerance = 0.01;  // the probes press into the surface
@@ -213,6 +213,15 @@ TEST(HumanSimTest, ProbeOnEachAreaIsReportedUnderIt) {
   }
   box("hand_r", "thenar_eminence", {0.5, 0, 0.5}, 1, 1);
   ASSERT_EQ(probes.size(), 29u);
+  // The thumbs (Table A.2 has none): the distal half the forefinger's areas, the base the
+  // thenar eminence and the back of the hand.
+  const double thumb_half = dims("thumb_r").shape.size.y() / 2;
+  capsule("thumb_r", "forefinger_pad_d", 0, 1, thumb_half / 2);
+  capsule("thumb_r", "forefinger_end_joint_d", 0, -1, thumb_half / 2);
+  capsule("thumb_r", "thenar_eminence", 0, 1, -thumb_half / 2);
+  capsule("thumb_r", "back_of_hand_d", 0, -1, -thumb_half / 2);
+  capsule("thumb_l", "forefinger_pad_nd", 0, -1, thumb_half / 2);
+  capsule("thumb_l", "back_of_hand_nd", 0, 1, -thumb_half / 2);
   Simulation sim(Options(0.1));
   AddScene(&sim, person);
   const double r = 0.004;
