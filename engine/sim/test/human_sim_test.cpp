@@ -7,38 +7,19 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
-#include "lua/human_file.h"
-#include "lua/scene_files.h"
 #include "robot/robot_description.h"
 #include "sim/simulation.h"
+#include "sim/test/human_test_support.h"
 #include "sim/test/panda_test_support.h"
 
 namespace clampsim::sim {
 namespace {
 
-
-// The project's body-part database: regions and Table A.2 areas.
-const scene::BodyPartDatabase& Database() {
-  static const scene::BodyPartDatabase db = [] {
-    std::unique_ptr<lua_State, void (*)(lua_State*)> L(luaL_newstate(), lua_close);
-    luaL_openlibs(L.get());
-    return lua::LoadBodyPartDatabase(L.get(), std::string(CLAMPSIM_SOURCE_DIR) + "/bodyparts/database.lua");
-  }();
-  return db;
-}
-
 // A 50th percentile man standing 1.5 m behind the pusher (x = -1.5), facing +x.
 HumanSpec Person(const std::string& posture = "standing") {
   human::HumanOptions o;
   o.posture = posture;
-  HumanSpec spec;
-  spec.model = human::BuildHuman(
-      lua::LoadAnthropometryFile(std::string(CLAMPSIM_SOURCE_DIR) + "/bodyparts/human.lua"), o);
-  spec.X_WH.translation() << -1.5, 0, 0;
-  for (const auto& r : Database().regions()) spec.regions[r.name] = r;
-  for (const auto& a : Database().areas()) spec.areas[a.id] = a;
-  spec.mesh_dir = (std::filesystem::temp_directory_path() / "clampsim-human-test").string();
-  return spec;
+  return test::MakePerson(o, Eigen::Isometry3d(Eigen::Translation3d(-1.5, 0, 0)));
 }
 
 void AddScene(Simulation* sim, const HumanSpec& person) {
@@ -159,7 +140,7 @@ TEST(HumanSimTest, UnknownNamesListTheValidOnes) {
 
 
 // Tests that a small probe touching each of ISO/TS 15066 Table A.2's 29 body areas on the
-// standing person is reported under that area (the right hand dominant).
+// standing person is reported under that area (the right hand dominant), and the thumbs'.
 TEST(HumanSimTest, ProbeOnEachAreaIsReportedUnderIt) {
   HumanSpec person = Person();
   person.overlap_tolerance = 0.01;  // the probes press into the surface
@@ -232,6 +213,15 @@ TEST(HumanSimTest, ProbeOnEachAreaIsReportedUnderIt) {
   }
   box("hand_r", "thenar_eminence", {0.5, 0, 0.5}, 1, 1);
   ASSERT_EQ(probes.size(), 29u);
+  // The thumbs (Table A.2 has none): the distal half the forefinger's areas, the base the
+  // thenar eminence and the back of the hand.
+  const double thumb_half = dims("thumb_r").shape.size.y() / 2;
+  capsule("thumb_r", "forefinger_pad_d", 0, 1, thumb_half / 2);
+  capsule("thumb_r", "forefinger_end_joint_d", 0, -1, thumb_half / 2);
+  capsule("thumb_r", "thenar_eminence", 0, 1, -thumb_half / 2);
+  capsule("thumb_r", "back_of_hand_d", 0, -1, -thumb_half / 2);
+  capsule("thumb_l", "forefinger_pad_nd", 0, -1, thumb_half / 2);
+  capsule("thumb_l", "back_of_hand_nd", 0, 1, -thumb_half / 2);
   Simulation sim(Options(0.1));
   AddScene(&sim, person);
   const double r = 0.004;
