@@ -32,7 +32,9 @@ using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 struct ScriptRun {
-  std::string name, script;
+  std::string name, script;  // name: the output folder's (<script>, or <script>_<variant>)
+  std::string base;       // the script's name
+  Json variant = nullptr; // the spec's variant entry this run is (null: the script's own run)
   Json spec;              // the spec's entry (an empty object for a script the spec lacks)
   bool ok = false;
   std::string message;    // why it failed
@@ -60,6 +62,11 @@ std::string Field(const Json& j, const char* name, const std::string& context) {
   return j[name].get<std::string>();
 }
 
+// A variant's column label: its "label", else its name.
+std::string VariantLabel(const Json& variant) {
+  return variant.value("label", variant["name"].get<std::string>());
+}
+
 // The last line of a run's stderr that says "error", else its last line.
 std::string LastErrorLine(const fs::path& path) {
   std::ifstream in(path);
@@ -79,6 +86,11 @@ void RunScript(const SuiteOptions& options, ScriptRun& run) {
   std::vector<std::string> args = {options.exe, "run", run.script, "--out", dir.string()};
   if (options.quick && run.spec.contains("quick"))
     for (const auto& [name, value] : run.spec["quick"].items()) {
+      args.push_back("--set");
+      args.push_back(name + "=" + (value.is_string() ? value.get<std::string>() : value.dump()));
+    }
+  if (run.variant.is_object())  // after the quick ones: the variant's --sets
+    for (const auto& [name, value] : run.variant["set"].items()) {
       args.push_back("--set");
       args.push_back(name + "=" + (value.is_string() ? value.get<std::string>() : value.dump()));
     }
@@ -177,6 +189,16 @@ void ReadPanel(const Json& p, const std::string& what, render::PlotPanel* panel)
   panel->weight = p.value("weight", 1.0);
 }
 
+// A variant's log names some columns differently (e.g. the contact of a human's thorax for the
+// box chest's): its "columns" map renames the plots' y columns.
+void RenameColumns(const Json& variant, render::PlotPanel* panel) {
+  if (!variant.is_object() || !variant.contains("columns")) return;
+  const Json& columns = variant["columns"];
+  for (std::vector<std::string>* ys : {&panel->y, &panel->y2})
+    for (std::string& y : *ys)
+      if (columns.contains(y)) y = columns[y].get<std::string>();
+}
+
 void DrawPlots(const SuiteOptions& options, ScriptRun& run) {
   if (!run.ok || !run.spec.contains("figures")) return;
   const fs::path dir = fs::path(options.out_dir) / run.name;
@@ -195,11 +217,14 @@ void DrawPlots(const SuiteOptions& options, ScriptRun& run) {
       if (p.contains("width")) spec.width = p["width"].get<int>();
       if (p.contains("height")) spec.height = p["height"].get<int>();
       ReadPanel(p, what, &spec);
+      RenameColumns(run.variant, &spec);
       spec.title = p.value("title", std::string());
+      if (run.variant.is_object()) spec.title += " (" + VariantLabel(run.variant) + ")";
       if (p.contains("subplots")) {
         for (const Json& sub : p["subplots"]) {
           render::PlotPanel panel;
           ReadPanel(sub, what + " subplot", &panel);
+          RenameColumns(run.variant, &panel);
           spec.subplots.push_back(panel);
         }
       }
@@ -253,6 +278,23 @@ std::string OurValue(const ScriptRun& run, const Json& row, bool quick) {
   return Format(value, row);
 }
 
+// A figure's "ours" cell for one run: the linked PNG, a file the script wrote, or why not.
+std::string FigureCell(const SuiteOptions& options, const ScriptRun& run, const Json& figure) {
+  if (!run.ok) return "failed: " + run.message;
+  if (figure.contains("plot")) {
+    const std::string file = figure["plot"]["file"].get<std::string>();
+    if (fs::exists(fs::path(options.out_dir) / run.name / file))
+      return "[![" + file + "](" + run.name + "/" + file + ")](" + run.name + "/" + file + ")";
+    return "failed: " + (run.plot_errors.empty() ? file + " not written" : run.plot_errors.front());
+  }
+  // A file the script wrote: an image (a snapshot) shows, anything else is linked.
+  const std::string file = figure["file"].get<std::string>();
+  const std::string link = run.name + "/" + file;
+  if (!fs::exists(fs::path(options.out_dir) / run.name / file)) return "failed: " + file + " not written";
+  return fs::path(file).extension() == ".png" ? "[![" + file + "](" + link + ")](" + link + ")"
+                                              : "[" + file + "](" + link + ")";
+}
+
 std::string MachineLine() {
   std::ifstream in("/proc/cpuinfo");
   std::string line, model = "unknown CPU";
@@ -279,8 +321,9 @@ void WriteReport(const SuiteOptions& options, const Json& spec, const std::vecto
   md << "## Runs\n\n| script | section | status | wall time s |\n|---|---|---|---|\n";
   for (const ScriptRun& run : runs) {
     std::snprintf(buf, sizeof buf, "%.1f", run.wall_s);
-    md << "| [" << run.name << "](" << run.name << "/) | "
-       << Cell(run.spec.value("section", std::string("n/a (not in report_spec.json)"))) << " | "
+    std::string section = run.spec.value("section", std::string("n/a (not in report_spec.json)"));
+    if (run.variant.is_object()) section += " (" + VariantLabel(run.variant) + ")";
+    md << "| [" << run.name << "](" << run.name << "/) | " << Cell(section) << " | "
        << Cell(run.ok ? "ok" : "failed: " + run.message) << " | " << buf << " |\n";
   }
   std::snprintf(buf, sizeof buf, "%.1f", total_s);
@@ -288,42 +331,46 @@ void WriteReport(const SuiteOptions& options, const Json& spec, const std::vecto
      << (options.report_only ? " (the sum of the scripts' times; report rewritten with --report-only)" : "")
      << ".\n";
   for (const ScriptRun& run : runs) {
+    if (run.variant.is_object()) continue;  // in its script's section, as a column
+    // The script's own run, then its variants' runs: one "ours" column each.
+    std::vector<const ScriptRun*> columns = {&run};
+    for (const ScriptRun& other : runs)
+      if (other.variant.is_object() && other.base == run.name) columns.push_back(&other);
+    std::string ours_header = "ours", dashes;
+    if (columns.size() > 1) {
+      ours_header = "ours (" + run.spec.value("label", std::string("default")) + ")";
+      for (size_t k = 1; k < columns.size(); ++k) {
+        ours_header += " | ours (" + VariantLabel(columns[k]->variant) + ")";
+        dashes += "---|";
+      }
+    }
     md << "\n## " << run.spec.value("section", run.name) << " (`" << run.name << ".lua`)\n\n";
     if (run.spec.contains("note")) md << run.spec["note"].get<std::string>() << "\n\n";
     if (run.spec.contains("rows")) {
-      md << "| quantity | thesis | source | ours | unit | comment |\n|---|---|---|---|---|---|\n";
-      for (const Json& row : run.spec["rows"])
-        md << "| " << Cell(row["quantity"]) << " | " << Cell(row["thesis"]) << " | "
-           << Cell(row["source"]) << " | " << Cell(OurValue(run, row, options.quick)) << " | "
-           << Cell(row["unit"]) << " | " << Cell(row["comment"]) << " |\n";
+      md << "| quantity | thesis | source | " << ours_header << " | unit | comment |\n|---|---|---|---|"
+         << dashes << "---|---|\n";
+      for (const Json& row : run.spec["rows"]) {
+        md << "| " << Cell(row["quantity"]) << " | " << Cell(row["thesis"]) << " | " << Cell(row["source"]);
+        for (const ScriptRun* c : columns) md << " | " << Cell(OurValue(*c, row, options.quick));
+        // A variant's own comment on the row (why it differs from the thesis, or not).
+        std::string comment = row["comment"].get<std::string>();
+        for (size_t k = 1; k < columns.size(); ++k) {
+          const std::string v = columns[k]->variant["name"].get<std::string>();
+          if (row.contains("variant_comments") && row["variant_comments"].contains(v))
+            comment += "; " + VariantLabel(columns[k]->variant) + ": " +
+                       row["variant_comments"][v].get<std::string>();
+        }
+        md << " | " << Cell(row["unit"]) << " | " << Cell(comment) << " |\n";
+      }
     } else {
       md << "No rows: the script is not in report_spec.json.\n";
     }
     if (run.spec.contains("figures")) {
-      md << "\n| figure | thesis | ours | comment |\n|---|---|---|---|\n";
+      md << "\n| figure | thesis | " << ours_header << " | comment |\n|---|---|---|" << dashes << "---|\n";
       for (const Json& figure : run.spec["figures"]) {
-        std::string ours;
-        if (!run.ok) {
-          ours = "failed: " + run.message;
-        } else if (figure.contains("plot")) {
-          const std::string file = figure["plot"]["file"].get<std::string>();
-          if (fs::exists(fs::path(options.out_dir) / run.name / file))
-            ours = "[![" + file + "](" + run.name + "/" + file + ")](" + run.name + "/" + file + ")";
-          else
-            ours = "failed: " + (run.plot_errors.empty() ? file + " not written"
-                                                         : run.plot_errors.front());
-        } else {
-          // A file the script wrote: an image (a snapshot) shows, anything else is linked.
-          const std::string file = figure["file"].get<std::string>();
-          const std::string link = run.name + "/" + file;
-          const bool image = fs::path(file).extension() == ".png";
-          ours = !fs::exists(fs::path(options.out_dir) / run.name / file)
-                     ? "failed: " + file + " not written"
-                 : image ? "[![" + file + "](" + link + ")](" + link + ")"
-                         : "[" + file + "](" + link + ")";
-        }
-        md << "| " << Cell(figure["figure"]) << " | " << Cell(figure["thesis"]) << " | "
-           << Cell(ours) << " | " << Cell(figure["comment"]) << " |\n";
+        md << "| " << Cell(figure["figure"]) << " | " << Cell(figure["thesis"]);
+        for (const ScriptRun* c : columns) md << " | " << Cell(FigureCell(options, *c, figure));
+        md << " | " << Cell(figure["comment"]) << " |\n";
       }
     }
   }
@@ -346,10 +393,33 @@ void CheckSpec(const Json& spec, const std::string& file) {
     const std::string ctx = file + ": script '" + name + "'";
     Field(s, "section", ctx);
     if (s.contains("quick") && !s["quick"].is_object()) throw Error(ctx + ": 'quick' must be an object");
+    if (s.contains("label")) Field(s, "label", ctx);
+    std::set<std::string> variants;
+    for (const Json& v : s.value("variants", Json::array())) {
+      const std::string vname = Field(v, "name", ctx + ": a variant");
+      const std::string vctx = ctx + ", variant '" + vname + "'";
+      if (vname.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+        throw Error(vctx + ": a variant's name is lower-case letters, digits and '_' (it names a folder)");
+      if (!variants.insert(vname).second) throw Error(vctx + ": named twice");
+      if (!v.contains("set") || !v["set"].is_object() || v["set"].empty())
+        throw Error(vctx + ": 'set' must be an object of the script's --set parameters");
+      if (v.contains("label")) Field(v, "label", vctx);
+      if (v.contains("columns")) {
+        if (!v["columns"].is_object()) throw Error(vctx + ": 'columns' must be an object");
+        for (const auto& [from, to] : v["columns"].items())
+          if (!to.is_string()) throw Error(vctx + ": column '" + from + "' must map to a string");
+      }
+    }
     for (const Json& row : s.value("rows", Json::array())) {
       const std::string rctx = ctx + ", row '" + row.value("quantity", std::string("?")) + "'";
       for (const char* f : {"quantity", "thesis", "source", "key", "unit", "comment"}) Field(row, f, rctx);
       if (row.contains("per")) Field(row, "per", rctx);
+      if (row.contains("variant_comments")) {
+        if (!row["variant_comments"].is_object()) throw Error(rctx + ": 'variant_comments' must be an object");
+        for (const auto& [v, text] : row["variant_comments"].items())
+          if (!variants.count(v) || !text.is_string())
+            throw Error(rctx + ": variant_comments '" + v + "' must name a variant and hold a string");
+      }
     }
     for (const Json& figure : s.value("figures", Json::array())) {
       const std::string fctx = ctx + ", figure '" + figure.value("figure", std::string("?")) + "'";
@@ -391,9 +461,16 @@ int RunSuite(const SuiteOptions& options) {
     ScriptRun run;
     run.name = s["name"].get<std::string>();
     run.script = (fs::path(scripts_dir) / (run.name + ".lua")).string();
+    run.base = run.name;
     run.spec = s;
     named.insert(run.name);
     runs.push_back(run);
+    for (const Json& v : s.value("variants", Json::array())) {  // e.g. chest_clamp_human
+      ScriptRun variant = run;
+      variant.name = run.name + "_" + v["name"].get<std::string>();
+      variant.variant = v;
+      runs.push_back(variant);
+    }
   }
   std::vector<std::string> others;
   for (const auto& entry : fs::directory_iterator(scripts_dir))
@@ -405,15 +482,16 @@ int RunSuite(const SuiteOptions& options) {
     ScriptRun run;
     run.name = name;
     run.script = (fs::path(scripts_dir) / (name + ".lua")).string();
+    run.base = name;
     run.spec = Json::object();
     runs.push_back(run);
   }
   if (!options.only.empty()) {
     for (const std::string& name : options.only)
-      if (std::none_of(runs.begin(), runs.end(), [&](const ScriptRun& r) { return r.name == name; }))
+      if (std::none_of(runs.begin(), runs.end(), [&](const ScriptRun& r) { return r.base == name; }))
         throw Error("--only: no thesis script '" + name + "' in " + scripts_dir);
-    runs.erase(std::remove_if(runs.begin(), runs.end(), [&](const ScriptRun& r) {
-                 return std::find(options.only.begin(), options.only.end(), r.name) == options.only.end();
+    runs.erase(std::remove_if(runs.begin(), runs.end(), [&](const ScriptRun& r) {  // variants follow
+                 return std::find(options.only.begin(), options.only.end(), r.base) == options.only.end();
                }), runs.end());
   }
 
@@ -448,7 +526,7 @@ int RunSuite(const SuiteOptions& options) {
   SuiteOptions report_options = options;
   for (const ScriptRun& run : runs) report_options.quick = report_options.quick || run.quick;
   WriteReport(report_options, spec, runs, total_s);
-  std::printf("clampsim suite: %zu scripts, %d failed, total wall time %.1f s; wrote %s/REPORT.md\n",
+  std::printf("clampsim suite: %zu runs, %d failed, total wall time %.1f s; wrote %s/REPORT.md\n",
               runs.size(), failed, total_s, options.out_dir.c_str());
   return failed ? 1 : 0;
 }

@@ -29,6 +29,11 @@ local hand_mount = clampsim.param("hand_mount", "spring")
 -- Where the controller takes the contact point: "ground_truth" (contact module), "obb_centre"
 -- (Fig. 3.30, from the clamp monitor), "forward" (Fig. 3.33) or "flange".
 local contact_point = clampsim.param("contact_point", "ground_truth")
+-- "box": the thesis' item (m_hand on its mount); "human": a standing person's right hand.
+local body = clampsim.param("body", "box")
+if body ~= "box" and body ~= "human" then
+  error(("hand_clamp.lua: --set body=%s: expected box or human"):format(tostring(body)))
+end
 local f_max_clamp, f_max_free = 50, 100
 local home = { 0, -math.pi / 4, 0, -3 * math.pi / 4, 0, math.pi / 2, math.pi / 4 }
 local t_start = 0.2  -- s at rest before the motion
@@ -41,15 +46,38 @@ local scenes = {
   free = { hand = { 0.534, 0, 0.59 }, stiffness = 5000, wall = false },
 }
 
+-- The person (body = "human"): a 50th percentile man stands beside the robot facing +y, his
+-- right arm forward across the flange's path, the wrist bent so the back of the fingers leans on
+-- the wall and the palm faces the robot (as in scripts/human_hand_wall_press.lua), placed so the
+-- flange's path meets the palm near its knuckles. The wall scene has no floor: he stands 0.487 m
+-- below the robot's base. Only the right arm's joints move; the hand swings at the wrist and the
+-- arm at the shoulder. Scene "free": the same person with no wall behind the hand.
+local function add_human(sim)
+  return sim:human{ sex = "male", percentile = 50, position = { 0.211, -0.551, -0.487 }, yaw = math.pi / 2,
+                    joints = { shoulder_r_flexion = 0.9, wrist_r_flexion = -0.25 },
+                    fixed_joints = { "neck", "shoulder_l", "elbow_l", "wrist_l", "hip_r", "hip_l", "knee_r",
+                                     "knee_l" } }
+end
+
 local function run(scene_name, law)
   local scene = scenes[scene_name]
   local name = scene_name .. "_" .. law
   local sim = clampsim.new{ duration = duration, out = out_root .. "/" .. name }
   local panda = sim:robot("robots/panda/panda.urdf")
   if scene.wall then sim:environment("environments/wall.lua") end
-  local mount = scene.wall and hand_mount or "spring"
-  sim:bodypart("m_hand", { name = "hand", pose = { xyz = scene.hand, rpy = { 0, math.pi / 2, 0 } },
-                           mount = mount, stiffness = mount == "spring" and scene.stiffness or nil })
+  -- The hand's contact geometries: the box, or the person's palm and fingers.
+  local hand_parts, hand_position = { hand = true }, nil
+  if body == "human" then
+    local human = add_human(sim)
+    hand_parts = { hand_r = true, fingers_r = true }
+    hand_position = function() return human:segment_pose("hand_r").xyz end
+  else
+    local mount = scene.wall and hand_mount or "spring"
+    local hand = sim:bodypart("m_hand", { name = "hand", pose = { xyz = scene.hand, rpy = { 0, math.pi / 2, 0 } },
+                             mount = mount, stiffness = mount == "spring" and scene.stiffness or nil })
+    hand_position = function() return hand:position() end
+  end
+  local hand_start = hand_position()
   sim:zone{ name = "cell", box = { center = { 0.5, 0, 0.5 }, size = { 1, 1.6, 1 } }, items = { "m_hand" } }
   if monitor_on then
     if coarse then
@@ -70,12 +98,17 @@ local function run(scene_name, law)
   local p0 = panda:fk("panda_link8").xyz
   local goal = { 0.70, p0[2], p0[3] }
   ctl:targets{ { xyz = p0, duration = t_start }, { xyz = goal } }
-  local signals = { "t", "q", "x_flange", "contact.hand.force", "ctl.f_max", "ctl.clamping", "ctl.contact", "ctl.clamping_contact",
+  local hand_signal = body == "human" and "contact.hand_r.force" or "contact.hand.force"
+  local signals = { "t", "q", "x_flange", hand_signal, "ctl.f_max", "ctl.clamping", "ctl.contact", "ctl.clamping_contact",
                     "ctl.f_c_norm", "ctl.x", every = 0.002 }
   if monitor_on then
     signals[#signals + 1] = "danger.link7"
     signals[#signals + 1] = "clamp.danger"
     signals[#signals + 1] = "clamp.fmax"
+  end
+  if body == "human" then
+    signals[#signals + 1] = "contact.fingers_r.force"
+    signals[#signals + 1] = "human.wrist_r_flexion"
   end
   sim:log(signals)
   local r = { t_flag = -1, t_contact = -1, t_fmax_switch = -1, f_max_at_contact = -1, peak_force_N = 0 }
@@ -89,7 +122,7 @@ local function run(scene_name, law)
     if seen_free and r.t_fmax_switch < 0 and st.f_max == f_max_clamp then r.t_fmax_switch = t end
     local f = 0
     for _, c in ipairs(s:contacts()) do
-      if c.part == "hand" then f = f + c.normal_force end
+      if hand_parts[c.part] then f = f + c.normal_force end
     end
     if f > 0 and r.t_contact < 0 then r.t_contact, r.f_max_at_contact = t, st.f_max end
     r.peak_force_N = math.max(r.peak_force_N, f)
@@ -125,6 +158,11 @@ local function run(scene_name, law)
   r.steady_force_N = n > 0 and sum / n or 0
   r.steady_min_N, r.steady_max_N = n > 0 and lo or 0, hi
   r.limit_N = ctl:state().f_max
+  -- How far the hand was pushed (m, its frame at the end): the person's arm yields where the
+  -- box hand's mount holds.
+  local hand_end = hand_position()
+  r.hand_moved_m = math.sqrt((hand_end[1] - hand_start[1]) ^ 2 + (hand_end[2] - hand_start[2]) ^ 2
+                             + (hand_end[3] - hand_start[3]) ^ 2)
   r.rtf = duration / sim:wall_time()  -- simulated s per wall s of the run (OBB trees excluded)
   r.lead_s = (r.t_flag >= 0 and r.t_contact >= 0) and r.t_contact - r.t_flag or -1
   return r

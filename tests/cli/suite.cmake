@@ -51,7 +51,8 @@ foreach(f table_2_2/fig_2_13.png table_2_2/fig_2_14.png table_2_2/summary.json o
   endif()
 endforeach()
 
-# 2. A failing script among others.
+# 2. A failing script among others, and a script with a variant (its own run, a column of its
+# section, its figures drawn from the variant's renamed CSV column).
 execute_process(COMMAND ${EXE} suite --quick --scripts tests/cli/suite --out ${OUT}/failing
                 WORKING_DIRECTORY ${WORKDIR} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(rc EQUAL 0)
@@ -61,7 +62,10 @@ file(READ ${OUT}/failing/REPORT.md text)
 foreach(row
     "\\| \\[records\\]\\(records/\\) \\| Test section A \\| ok \\|"
     "\\| \\[fails\\]\\(fails/\\) \\| Test section B \\| failed: [^|]*deliberate failure in the suite test"
-    "\\| the answer \\| 42 \\| test \\| 42 \\| 1 \\|"
+    "\\| the answer \\| 42 \\| test \\| 42 \\| 84 \\| 1 \\| quick mode records 42; doubled: twice \\|"
+    "\\| quantity \\| thesis \\| source \\| ours \\(once\\) \\| ours \\(doubled\\) \\| unit \\| comment \\|"
+    "\\| \\[records_doubled\\]\\(records_doubled/\\) \\| Test section A \\(doubled\\) \\| ok \\|"
+    "records_doubled/curve.png"
     "\\| a key never recorded \\| 1 \\| test \\| n/a \\(missing not recorded; quick mode runs fewer cases\\) \\|"
     "\\| never reached \\| 1 \\| test \\| failed: [^|]*deliberate failure"
     "records/curve.png")
