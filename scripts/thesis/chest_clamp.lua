@@ -12,13 +12,17 @@
 --   comparative: the comparative law (3.10, 3.17).
 -- The thesis: with inertia shaping the contact point slides along the chest and frees it; with
 -- the comparative law the chest stays clamped until it is pushed away.
+-- body = "human": the chest is a standing person's (below, human_options), the target beside him.
 --   clampsim run scripts/thesis/chest_clamp.lua [--set duration=6] [--set coarse=true]
---     [--set target_y=-0.12] [--set only=ccic]
+--     [--set target_x=0.50] [--set target_y=-0.12] [--set only=ccic] [--set body=human]
+--     [--set human_y=-0.15]
 -- summary.json: chest_clamp.<law>.{t_flag, t_contact, t_freed, freed, peak_force_N,
--- steady_force_N, stab_active_s, chest_dy_m, flange_dy_m} (t_* in s, null for never; freed 1/0:
--- the chest carried no force over the last 0.5 s after contact; steady: mean force over the last
--- 0.5 s); each run's log.csv holds ctl.stab_active, the contact force, the flange, the
--- controlled point and the chest's position.
+-- steady_force_N, stab_active_s, e_perp_max_m, chest_dx_m, chest_dy_m, flange_dy_m,
+-- truth_clamps, truth_clamped_s, truth_clamped_at_end, truth_peak_N, truth_missed, truth_lead_s}
+-- (t_* in s, null for never; freed 1/0: the chest carried no force over the last 0.5 s after
+-- contact; steady: mean force over the last 0.5 s; truth_*: the clamp truth); each run's
+-- log.csv holds ctl.stab_active, the contact force, the flange, the controlled point and the
+-- chest's position.
 local duration = clampsim.param("duration", 6)
 local coarse = clampsim.param("coarse", false)
 local only = clampsim.param("only", "")  -- "ccic" or "comparative": that law alone

@@ -12,11 +12,14 @@
 -- from the contact module. Forces are the contact module's normal forces on the hand.
 --   clampsim run scripts/thesis/hand_clamp.lua [--set duration=5] [--set monitor=false]
 --     [--set only=clamping_ccic] [--set coarse=true] [--set hand_mount=fixed]
---     [--set contact_point=obb_centre]
+--     [--set contact_point=obb_centre] [--set body=human]
+-- (body = human: the hand is a standing person's right hand, see add_human; hand_mount is the
+-- box's.)
 -- (monitor=false: no clamp monitor, the controller keeps its start-up limit f_max_clamp; `clampsim bench pipeline`
 -- times clamping_ccic both ways).
 -- summary.json: hand_clamp.<scene>.<law>.{t_flag, t_contact, lead_s, t_fmax_switch,
--- f_max_at_contact, peak_force_N, steady_force_N, steady_min_N, steady_max_N, limit_N, rtf}
+-- f_max_at_contact, peak_force_N, steady_force_N, steady_min_N, steady_max_N, limit_N, rtf,
+-- hand_moved_m, truth_*}
 -- (t_* in s, null for never); each run's time series is in <scene>_<law>/log.csv, and its
 -- summary.json holds the clamp truth and the monitor's record against it (also printed).
 local duration = clampsim.param("duration", 5)

@@ -1,0 +1,58 @@
+-- Regression (Sec. 3.2.3 chest clamping with the anthropometric human, Fig. 3.39b): runs
+-- scripts/thesis/chest_clamp.lua with body = human for 3.2 s on coarse trees (its parameters
+-- given as --set would give them) and checks the physics with the clamp truth and the contact
+-- report at the end:
+-- - the comparative law keeps the person clamped: a true clamp of the trunk against the wall
+--   is still under way at the end, the links pressing him with at least 10 N and at most the
+--   clamping limit f_max_clamp = 50 N + 2%;
+-- - the inertia-shaping CCIC frees him: it slid along the curved chest and has lost contact
+--   with every segment at the end, and no true clamp is under way;
+-- - the monitor (zones of Fig. 3.38a) flagged every true clamp before it began.
+local overrides = { body = "human", coarse = true, duration = 3.2 }
+local param, new = clampsim.param, clampsim.new
+local sims = {}
+clampsim.param = function(name, default)
+  if overrides[name] ~= nil then return overrides[name] end
+  return param(name, default)
+end
+clampsim.new = function(options)
+  local sim = new(options)
+  sims[#sims + 1] = sim
+  return sim
+end
+dofile(clampsim.resolve("scripts/thesis/chest_clamp.lua"))
+clampsim.param, clampsim.new = param, new
+-- sims: the summary, then one per law in the script's order.
+local laws = { ccic = sims[2], comparative = sims[3] }
+
+local function person_force(sim)
+  local f = 0
+  for _, c in ipairs(sim:contacts()) do
+    if c.link:sub(1, 6) == "panda_" then f = f + c.normal_force end  -- links on the person, not the wall
+  end
+  return f
+end
+
+local function open_clamp(sim)
+  local episodes, record = sim:clamp_truth()
+  local open = nil
+  for _, e in ipairs(episodes) do
+    if not e["end"] then open = e end
+  end
+  return open, episodes, record
+end
+
+local open, episodes, record = open_clamp(laws.comparative)
+clampsim.expect_true("comparative: a true clamp of the trunk against the wall lasts to the end",
+                     open ~= nil and open.part == "trunk" and open.against[1] == "wall")
+clampsim.expect_le("comparative: robot's force on the person at the end (N, limit 50 + 2%)",
+                   person_force(laws.comparative), 51)
+clampsim.expect_ge("comparative: the person is pressed at the end (N)", person_force(laws.comparative), 10)
+clampsim.expect_le("comparative: true clamps missed by the monitor", record.missed, 0)
+clampsim.expect_ge("comparative: true clamps", #episodes, 1)
+
+open, episodes, record = open_clamp(laws.ccic)
+clampsim.expect_true("ccic: no true clamp under way at the end", open == nil)
+clampsim.expect_ge("ccic: it touched and clamped the chest first (true clamps)", #episodes, 1)
+clampsim.expect_le("ccic: contact lost at the end (N)", person_force(laws.ccic), 0)
+clampsim.expect_le("ccic: true clamps missed by the monitor", record.missed, 0)
