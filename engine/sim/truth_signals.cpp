@@ -20,14 +20,22 @@ std::unique_ptr<ClampTruth> MakeClampTruth(const Simulation& sim,
   for (const BodyPartSpec& b : sim.body_parts()) regions[b.name] = b.region.name;
   // A human segment is one rigid body with several geometries (the palm and the fingers of a
   // hand): it is clamped when a link presses one of them while another bears on the wall, so
-  // the truth judges segments, under the segment's name.
+  // the truth judges segments, under the segment's name. A segment beyond a fixed joint is part
+  // of its parent's body (engine/human/README.md, fixed_joints): its geometries count as the
+  // nearest moving ancestor's (an upper arm held to the trunk pressed while the thorax bears on
+  // the wall is a clamp of the trunk).
   ClampTruth::NameMap segment_of;
-  if (const HumanSpec* h = sim.human())
-    for (const human::Segment& seg : h->model.segments)
+  if (const HumanSpec* h = sim.human()) {
+    const std::vector<human::Segment>& segments = h->model.segments;
+    for (const human::Segment& seg : segments) {
+      const human::Segment* body = &seg;
+      while (body->fixed && body->parent >= 0) body = &segments[body->parent];
       for (const human::SegmentGeometry& g : seg.geometries) {
-        regions[seg.name] = g.region;
-        segment_of[g.name] = seg.name;
+        if (body == &seg) regions[seg.name] = g.region;
+        segment_of[g.name] = body->name;
       }
+    }
+  }
   return std::make_unique<ClampTruth>(
       options, sim.options().dt, [links](const std::string& n) { return links.count(n) > 0; },
       [environment](const std::string& n) { return environment.count(n) > 0; },

@@ -19,7 +19,7 @@
 -- times clamping_ccic both ways).
 -- summary.json: hand_clamp.<scene>.<law>.{t_flag, t_contact, lead_s, t_fmax_switch,
 -- f_max_at_contact, peak_force_N, steady_force_N, steady_min_N, steady_max_N, limit_N, rtf,
--- hand_moved_m, truth_*}
+-- hand_moved_m, steady_wall_N (the links on the wall, last second), truth_*}
 -- (t_* in s, null for never); each run's time series is in <scene>_<law>/log.csv, and its
 -- summary.json holds the clamp truth and the monitor's record against it (also printed).
 local duration = clampsim.param("duration", 5)
@@ -123,13 +123,14 @@ local function run(scene_name, law)
     -- The controller starts at f_max_clamp until the monitor's first verdict sets f_max_free.
     if st.f_max == f_max_free then seen_free = true end
     if seen_free and r.t_fmax_switch < 0 and st.f_max == f_max_clamp then r.t_fmax_switch = t end
-    local f = 0
+    local f, w = 0, 0  -- the links' normal forces on the hand, and on the wall
     for _, c in ipairs(s:contacts()) do
       if hand_parts[c.part] then f = f + c.normal_force end
+      if c.part == "wall" and c.link:sub(1, 6) == "panda_" then w = w + c.normal_force end
     end
     if f > 0 and r.t_contact < 0 then r.t_contact, r.f_max_at_contact = t, st.f_max end
     r.peak_force_N = math.max(r.peak_force_N, f)
-    series[#series + 1] = { t, f }
+    series[#series + 1] = { t, f, w }
   end)
   sim:run()
   -- The monitor against the clamp truth (engine/sim/README.md; also in the run's summary.json).
@@ -152,13 +153,15 @@ local function run(scene_name, law)
     r.truth_lead_s = first and first.lead_s or -1
   end
   -- Steady state: the last second (the flange's target lies beyond the hand).
-  local n, sum, lo, hi = 0, 0, math.huge, 0
+  local n, sum, lo, hi, wall = 0, 0, math.huge, 0, 0
   for _, row in ipairs(series) do
     if row[1] >= duration - 1.0 then
       n, sum, lo, hi = n + 1, sum + row[2], math.min(lo, row[2]), math.max(hi, row[2])
+      wall = wall + row[3]
     end
   end
   r.steady_force_N = n > 0 and sum / n or 0
+  r.steady_wall_N = n > 0 and wall / n or 0  -- the flange resting on the wall beside the hand
   r.steady_min_N, r.steady_max_N = n > 0 and lo or 0, hi
   r.limit_N = ctl:state().f_max
   -- How far the hand was pushed (m, its frame at the end): the person's arm yields where the

@@ -7,7 +7,10 @@
 --   clamping limit f_max_clamp = 50 N + 2%;
 -- - the inertia-shaping CCIC frees him: it slid along the curved chest and has lost contact
 --   with every segment at the end, and no true clamp is under way;
--- - the monitor (zones of Fig. 3.38a) flagged every true clamp before it began.
+-- - the monitor (zones of Fig. 3.38a) flagged every true clamp before it began;
+-- - the truth's clamped time equals an independent count from the contact report (the person
+--   held rigid is one part: a link pressing his raised arm while his back bears on the wall is
+--   a clamp of the trunk).
 local overrides = { body = "human", coarse = true, duration = 3.2 }
 local param, new = clampsim.param, clampsim.new
 local sims = {}
@@ -15,9 +18,35 @@ clampsim.param = function(name, default)
   if overrides[name] ~= nil then return overrides[name] end
   return param(name, default)
 end
+-- An independent count of the clamped steps from the contact report alone: a link presses the
+-- person (normal force >= 1 N, along -n_W) while the person bears on the wall (>= 1 N, along
+-- +n_W), the two directions more than 135 deg apart. The person is held rigid (fixed_joints),
+-- so any of his geometries counts, the raised arm's too.
+local clamped_steps = {}
+local cos_135 = math.cos(3 * math.pi / 4)
 clampsim.new = function(options)
   local sim = new(options)
   sims[#sims + 1] = sim
+  local i = #sims
+  clamped_steps[i] = 0
+  sim:every(1e-3, function(s)
+    local pushes, walls = {}, {}
+    for _, c in ipairs(s:contacts()) do
+      if c.normal_force >= 1 then
+        if c.link:sub(1, 6) == "panda_" and c.part ~= "wall" then pushes[#pushes + 1] = c.n_W end
+        if c.part == "wall" and c.link:sub(1, 6) ~= "panda_" then walls[#walls + 1] = c.n_W end
+      end
+    end
+    for _, n_push in ipairs(pushes) do
+      for _, n_wall in ipairs(walls) do
+        -- the link's force on the person is along -n_push, the wall's along +n_wall
+        if -(n_push[1] * n_wall[1] + n_push[2] * n_wall[2] + n_push[3] * n_wall[3]) < cos_135 then
+          clamped_steps[i] = clamped_steps[i] + 1
+          return
+        end
+      end
+    end
+  end)
   return sim
 end
 dofile(clampsim.resolve("scripts/thesis/chest_clamp.lua"))
@@ -31,6 +60,17 @@ local function person_force(sim)
     if c.link:sub(1, 6) == "panda_" then f = f + c.normal_force end  -- links on the person, not the wall
   end
   return f
+end
+
+-- The truth's clamped time against the independent count (within two steps).
+local function clamped_s(sim)
+  local total = 0
+  for _, e in ipairs(sim:clamp_truth()) do total = total + (e["end"] or sim:time()) - e.start end
+  return total
+end
+for i, law in ipairs{ "ccic", "comparative" } do
+  clampsim.expect_near(law .. ": truth's clamped time = the contact report's opposed steps (s)",
+                       clamped_s(sims[i + 1]), clamped_steps[i + 1] * 1e-3, 2e-3)
 end
 
 local function open_clamp(sim)
