@@ -19,7 +19,8 @@
 -- times clamping_ccic both ways).
 -- summary.json: hand_clamp.<scene>.<law>.{t_flag, t_contact, lead_s, t_fmax_switch,
 -- f_max_at_contact, peak_force_N, steady_force_N, steady_min_N, steady_max_N, limit_N, rtf,
--- hand_moved_m, steady_wall_N (the links on the wall, last second), truth_*}
+-- hand_moved_m, steady_env_N (the links on the wall, last second; env: a wall key would read
+-- as a wall-clock figure to tests/behaviour/hashes.sh), truth_*}
 -- (t_* in s, null for never); each run's time series is in <scene>_<law>/log.csv, and its
 -- summary.json holds the clamp truth and the monitor's record against it (also printed).
 local duration = clampsim.param("duration", 5)
@@ -161,7 +162,7 @@ local function run(scene_name, law)
     end
   end
   r.steady_force_N = n > 0 and sum / n or 0
-  r.steady_wall_N = n > 0 and wall / n or 0  -- the flange resting on the wall beside the hand
+  r.steady_env_N = n > 0 and wall / n or 0  -- the flange resting on the wall beside the hand
   r.steady_min_N, r.steady_max_N = n > 0 and lo or 0, hi
   r.limit_N = ctl:state().f_max
   -- How far the hand was pushed (m, its frame at the end): the person's arm yields where the
