@@ -84,16 +84,14 @@ void RunScript(const SuiteOptions& options, ScriptRun& run) {
   fs::remove_all(dir);  // no stale CSV or PNG from an earlier run
   fs::create_directories(dir);
   std::vector<std::string> args = {options.exe, "run", run.script, "--out", dir.string()};
-  if (options.quick && run.spec.contains("quick"))
-    for (const auto& [name, value] : run.spec["quick"].items()) {
+  auto add_sets = [&args](const Json& sets) {
+    for (const auto& [name, value] : sets.items()) {
       args.push_back("--set");
       args.push_back(name + "=" + (value.is_string() ? value.get<std::string>() : value.dump()));
     }
-  if (run.variant.is_object())  // after the quick ones: the variant's --sets
-    for (const auto& [name, value] : run.variant["set"].items()) {
-      args.push_back("--set");
-      args.push_back(name + "=" + (value.is_string() ? value.get<std::string>() : value.dump()));
-    }
+  };
+  if (options.quick && run.spec.contains("quick")) add_sets(run.spec["quick"]);
+  if (run.variant.is_object()) add_sets(run.variant["set"]);  // after the quick ones
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

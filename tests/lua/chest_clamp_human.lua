@@ -11,23 +11,13 @@
 -- - the truth's clamped time equals an independent count from the contact report (the person
 --   held rigid is one part: a link pressing his raised arm while his back bears on the wall is
 --   a clamp of the trunk).
-local overrides = { body = "human", coarse = true, duration = 3.2 }
-local param, new = clampsim.param, clampsim.new
-local sims = {}
-clampsim.param = function(name, default)
-  if overrides[name] ~= nil then return overrides[name] end
-  return param(name, default)
-end
 -- An independent count of the clamped steps from the contact report alone: a link presses the
 -- person (normal force >= 1 N, along -n_W) while the person bears on the wall (>= 1 N, along
 -- +n_W), the two directions more than 135 deg apart. The person is held rigid (fixed_joints),
 -- so any of his geometries counts, the raised arm's too.
 local clamped_steps = {}
 local cos_135 = math.cos(3 * math.pi / 4)
-clampsim.new = function(options)
-  local sim = new(options)
-  sims[#sims + 1] = sim
-  local i = #sims
+local function count_clamped(sim, i)
   clamped_steps[i] = 0
   sim:every(1e-3, function(s)
     local pushes, walls = {}, {}
@@ -47,17 +37,17 @@ clampsim.new = function(options)
       end
     end
   end)
-  return sim
 end
-dofile(clampsim.resolve("scripts/thesis/chest_clamp.lua"))
-clampsim.param, clampsim.new = param, new
+local run_thesis = dofile(clampsim.resolve("tests/lua/support/run_thesis.lua"))
+local sims = run_thesis("scripts/thesis/chest_clamp.lua", { body = "human", coarse = true, duration = 3.2 },
+                        count_clamped)
 -- sims: the summary, then one per law in the script's order.
 local laws = { ccic = sims[2], comparative = sims[3] }
 
 local function person_force(sim)
   local f = 0
   for _, c in ipairs(sim:contacts()) do
-    if c.link:sub(1, 6) == "panda_" then f = f + c.normal_force end  -- links on the person, not the wall
+    if c.link:sub(1, 6) == "panda_" and c.part ~= "wall" then f = f + c.normal_force end  -- on the person
   end
   return f
 end

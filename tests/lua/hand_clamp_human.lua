@@ -4,20 +4,9 @@
 -- right hand is truly clamped against the wall by a robot link, flagged by the monitor before
 -- the clamp began, and held at the end with the clamping limit f_max_clamp = 50 N (at most
 -- 50 N + 2%, at least 40 N on palm and fingers).
-local overrides = { body = "human", coarse = true, duration = 1.6, only = "clamping_ccic" }
-local param, new = clampsim.param, clampsim.new
-local sims = {}
-clampsim.param = function(name, default)
-  if overrides[name] ~= nil then return overrides[name] end
-  return param(name, default)
-end
-clampsim.new = function(options)
-  local sim = new(options)
-  sims[#sims + 1] = sim
-  return sim
-end
-dofile(clampsim.resolve("scripts/thesis/hand_clamp.lua"))
-clampsim.param, clampsim.new = param, new
+local run_thesis = dofile(clampsim.resolve("tests/lua/support/run_thesis.lua"))
+local sims = run_thesis("scripts/thesis/hand_clamp.lua",
+                        { body = "human", coarse = true, duration = 1.6, only = "clamping_ccic" })
 local sim = sims[2]  -- the summary, then the one case
 
 local clamp
