@@ -1,0 +1,88 @@
+-- Regression (Sec. 3.2.3 chest clamping with the anthropometric human, Fig. 3.39b): runs
+-- scripts/thesis/chest_clamp.lua with body = human for 3.2 s on coarse trees (its parameters
+-- given as --set would give them) and checks the physics with the clamp truth and the contact
+-- report at the end:
+-- - the comparative law keeps the person clamped: a true clamp of the trunk against the wall
+--   is still under way at the end, the links pressing him with at least 10 N and at most the
+--   clamping limit f_max_clamp = 50 N + 2%;
+-- - the inertia-shaping CCIC frees him: it slid along the curved chest and has lost contact
+--   with every segment at the end, and no true clamp is under way;
+-- - the monitor (zones of Fig. 3.38a) flagged every true clamp before it began;
+-- - the truth's clamped time equals an independent count from the contact report (the person
+--   held rigid is one part: a link pressing his raised arm while his back bears on the wall is
+--   a clamp of the trunk).
+-- An independent count of the clamped steps from the contact report alone: a link presses the
+-- person (normal force >= 1 N, along -n_W) while the person bears on the wall (>= 1 N, along
+-- +n_W), the two directions more than 135 deg apart. The person is held rigid (fixed_joints),
+-- so any of his geometries counts, the raised arm's too.
+local clamped_steps = {}
+local cos_135 = math.cos(3 * math.pi / 4)
+local function count_clamped(sim, i)
+  clamped_steps[i] = 0
+  sim:every(1e-3, function(s)
+    local pushes, walls = {}, {}
+    for _, c in ipairs(s:contacts()) do
+      if c.normal_force >= 1 then
+        if c.link:sub(1, 6) == "panda_" and c.part ~= "wall" then pushes[#pushes + 1] = c.n_W end
+        if c.part == "wall" and c.link:sub(1, 6) ~= "panda_" then walls[#walls + 1] = c.n_W end
+      end
+    end
+    for _, n_push in ipairs(pushes) do
+      for _, n_wall in ipairs(walls) do
+        -- the link's force on the person is along -n_push, the wall's along +n_wall
+        if -(n_push[1] * n_wall[1] + n_push[2] * n_wall[2] + n_push[3] * n_wall[3]) < cos_135 then
+          clamped_steps[i] = clamped_steps[i] + 1
+          return
+        end
+      end
+    end
+  end)
+end
+local run_thesis = dofile(clampsim.resolve("tests/lua/support/run_thesis.lua"))
+local sims = run_thesis("scripts/thesis/chest_clamp.lua", { body = "human", coarse = true, duration = 3.2 },
+                        count_clamped)
+-- sims: the summary, then one per law in the script's order.
+local laws = { ccic = sims[2], comparative = sims[3] }
+
+local function person_force(sim)
+  local f = 0
+  for _, c in ipairs(sim:contacts()) do
+    if c.link:sub(1, 6) == "panda_" and c.part ~= "wall" then f = f + c.normal_force end  -- on the person
+  end
+  return f
+end
+
+-- The truth's clamped time against the independent count (within two steps).
+local function clamped_s(sim)
+  local total = 0
+  for _, e in ipairs(sim:clamp_truth()) do total = total + (e["end"] or sim:time()) - e.start end
+  return total
+end
+for i, law in ipairs{ "ccic", "comparative" } do
+  clampsim.expect_near(law .. ": truth's clamped time = the contact report's opposed steps (s)",
+                       clamped_s(sims[i + 1]), clamped_steps[i + 1] * 1e-3, 2e-3)
+end
+
+local function open_clamp(sim)
+  local episodes, record = sim:clamp_truth()
+  local open = nil
+  for _, e in ipairs(episodes) do
+    if not e["end"] then open = e end
+  end
+  return open, episodes, record
+end
+
+local open, episodes, record = open_clamp(laws.comparative)
+clampsim.expect_true("comparative: a true clamp of the trunk against the wall lasts to the end",
+                     open ~= nil and open.part == "trunk" and open.against[1] == "wall")
+clampsim.expect_le("comparative: robot's force on the person at the end (N, limit 50 + 2%)",
+                   person_force(laws.comparative), 51)
+clampsim.expect_ge("comparative: the person is pressed at the end (N)", person_force(laws.comparative), 10)
+clampsim.expect_le("comparative: true clamps missed by the monitor", record.missed, 0)
+clampsim.expect_ge("comparative: true clamps", #episodes, 1)
+
+open, episodes, record = open_clamp(laws.ccic)
+clampsim.expect_true("ccic: no true clamp under way at the end", open == nil)
+clampsim.expect_ge("ccic: it touched and clamped the chest first (true clamps)", #episodes, 1)
+clampsim.expect_le("ccic: contact lost at the end (N)", person_force(laws.ccic), 0)
+clampsim.expect_le("ccic: true clamps missed by the monitor", record.missed, 0)
