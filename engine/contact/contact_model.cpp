@@ -401,6 +401,8 @@ std::vector<PairReport> ContactModel::CalcContacts(const SimTK::State& state) co
 
 const std::vector<EnvironmentPart>& ContactModel::parts() const { return impl_->parts; }
 
+void ContactModel::ResetStiction() { impl_->anchors.clear(); }
+
 void ContactModel::UpdateStiction(const SimTK::State& state) {
   if (impl_->options.friction_model == FrictionModel::kStiction) impl_->UpdateAnchors(state);
 }

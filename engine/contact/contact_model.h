@@ -112,6 +112,8 @@ class ContactModel {
   // theirs. Within a control step the anchors stay fixed, so the force is a function of the
   // state for the integrator. Does nothing with the regularized model.
   void UpdateStiction(const SimTK::State& state);
+  // Forgets every anchor (a state set from outside: its contacts start without stretch).
+  void ResetStiction();
 
   struct Impl;  // internal; shared with the Simbody force element
 

@@ -340,6 +340,9 @@ void Simulation::SetConfiguration(const Eigen::VectorXd& q, const Eigen::VectorX
   const Eigen::VectorXd tau = preload ? model().CalcGravityTorques(q)
                                       : Eigen::VectorXd::Zero(robot().num_dofs());
   robot().SetConfiguration(&impl_->upd_state(), q, qdot, tau);
+  // A pose set mid-run is not a motion: its contacts start without stretch, and stick from
+  // the end of the next step.
+  if (contact::ContactModel* c = impl_->scene.upd_contact()) c->ResetStiction();
 }
 
 void Simulation::SetMotorState(const Eigen::VectorXd& theta, const Eigen::VectorXd& thetadot) {
