@@ -272,7 +272,7 @@ void PushNames(lua_State* L, const std::set<std::string>& names) {
 }
 
 // sim:clamp_truth() -> the clamp episodes so far, in the order they began: {part, region,
-// links = {...}, against = {...}, start, end (nil while it lasts), peak_force, t_peak} and,
+// body_area, links = {...}, against = {...}, start, end (nil while it lasts), peak_force, t_peak} and,
 // with a clamp monitor, flagged_before, flag_start and lead_s (nil when not flagged before);
 // second, with a clamp monitor, its record {clamps, flagged_before, missed, flagged_steps,
 // false_alarm_steps, false_alarm_s, pending_steps} (nil without one).
@@ -288,6 +288,7 @@ int l_clamp_truth(lua_State* L) {
       lua_newtable(L);
       SetStringField(L, "part", e.part);
       SetStringField(L, "region", e.region);
+      SetStringField(L, "body_area", e.body_area);
       PushNames(L, e.links);
       lua_setfield(L, -2, "links");
       PushNames(L, e.against);

@@ -27,6 +27,7 @@ struct Push {
   bool robot = false;
   Eigen::Vector3d d_W;
   double force = 0;
+  const std::string* area = nullptr;  // a robot link's: the body area it presses
 };
 
 }  // namespace
@@ -66,13 +67,13 @@ void ClampTruth::Update(std::int64_t step, const std::vector<contact::PairReport
     if (!(r.normal_force >= floor) || r.normal_force <= 0) continue;
     const bool link_is_robot = is_robot_link_(r.link);
     if (link_is_robot && !is_environment_(r.part))  // robot link on body part `part`
-      pushes[JudgedAs(r.part)].push_back({r.link, true, -r.n_W, r.normal_force});
+      pushes[JudgedAs(r.part)].push_back({r.link, true, -r.n_W, r.normal_force, &r.body_area});
     else if (!link_is_robot && is_environment_(r.part))  // body part `link` on environment
       pushes[JudgedAs(r.link)].push_back({r.part, false, r.n_W, r.normal_force});
   }
   for (const PartSupport& s : supports)
     if (s.force >= floor && s.force > 0) pushes[s.part].push_back({s.what, false, s.d_W, s.force});
-  for (auto& [name, state] : parts_) state = PartState{false, 0, state.episode};
+  for (auto& [name, state] : parts_) state = PartState{false, 0, nullptr, state.episode};
 
   // (pushes) => clamped parts, their force, links and counterparts; episodes opened, extended
   const double cos_max = std::cos(options_.angle);
@@ -86,7 +87,11 @@ void ClampTruth::Update(std::int64_t step, const std::vector<contact::PairReport
         if (&a == &b || (b.robot && b.what == a.what)) continue;
         if (a.d_W.dot(b.d_W) > cos_max) continue;  // angle <= threshold: not opposing
         state.clamped = true;
-        state.force = std::max(state.force, std::min(a.force, b.force));
+        const double squeeze = std::min(a.force, b.force);
+        if (squeeze > state.force) {  // pushes have positive forces: the first one sets it
+          state.force = squeeze;
+          state.area = a.area;
+        }
         links.insert(a.what);
         if (b.robot) links.insert(b.what);  // squeezed between two links: each is the other's
         against.insert(b.what);
@@ -120,6 +125,7 @@ void ClampTruth::Update(std::int64_t step, const std::vector<contact::PairReport
     if (state.force > e.peak_force) {
       e.peak_force = state.force;
       e.peak_step = step;
+      e.body_area = state.area ? *state.area : std::string();
     }
   }
   for (auto& [name, state] : parts_) {

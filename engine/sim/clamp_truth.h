@@ -58,6 +58,9 @@ struct PartSupport {
 struct ClampEpisode {
   std::string part;
   std::string region;               // the part's ISO/TS 15066 region, as placed
+  // The ISO/TS 15066 body area (PairReport::body_area) the squeezing link pressed at the
+  // episode's peak; "" for a part without areas.
+  std::string body_area;
   std::set<std::string> links;      // robot links pressing the part (any step of the episode)
   std::set<std::string> against;    // environment parts, other links or supports it bore on
   std::int64_t start_step = 0;
@@ -114,6 +117,7 @@ class ClampTruth {
   struct PartState {
     bool clamped = false;
     double force = 0;
+    const std::string* area = nullptr;  // the body area of the push giving `force`
     int episode = -1;  // index into episodes_ while clamped
   };
   ClampTruthOptions options_;

@@ -47,6 +47,7 @@ nlohmann::ordered_json ClampTruthJson(const ClampTruth& truth) {
     const double start = static_cast<double>(e.start_step) * dt;
     nlohmann::ordered_json j = {{"part", e.part},
                                 {"region", e.region},
+                                {"body_area", e.body_area},
                                 {"links", e.links},
                                 {"against", e.against},
                                 {"start", start},

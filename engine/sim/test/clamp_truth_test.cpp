@@ -49,17 +49,37 @@ const Eigen::Vector3d kX = Eigen::Vector3d::UnitX(), kZ = Eigen::Vector3d::UnitZ
 // smaller normal force, and that the wall and the link are named.
 TEST(ClampTruthTest, PartBetweenLinkAndWallIsClamped) {
   ClampTruth t = MakeTruth();
-  t.Update(0, {LinkOnPart("link7", "hand", kX, 30), PartOnEnv("hand", "wall", -kX, 26)}, {},
-           nullptr);
+  contact::PairReport press = LinkOnPart("link7", "hand", kX, 30);
+  press.body_area = "palm_d";
+  t.Update(0, {press, PartOnEnv("hand", "wall", -kX, 26)}, {}, nullptr);
   EXPECT_TRUE(t.clamped("hand"));
   EXPECT_DOUBLE_EQ(t.force("hand"), 26);
   ASSERT_EQ(t.episodes().size(), 1u);
   const ClampEpisode& e = t.episodes()[0];
   EXPECT_EQ(e.part, "hand");
   EXPECT_EQ(e.region, "hand");
+  EXPECT_EQ(e.body_area, "palm_d");  // where the link presses
   EXPECT_EQ(e.links, std::set<std::string>{"link7"});
   EXPECT_EQ(e.against, std::set<std::string>{"wall"});
   EXPECT_FALSE(e.end_step.has_value());
+}
+
+// Tests that the episode's body area is the one pressed at its peak: the link slides from the
+// palm onto the fingers' area and squeezes harder there.
+TEST(ClampTruthTest, BodyAreaIsTheOnePressedAtThePeak) {
+  ClampTruth t = MakeTruth();
+  contact::PairReport palm = LinkOnPart("link7", "hand", kX, 30);
+  palm.body_area = "palm_d";
+  contact::PairReport pad = LinkOnPart("link7", "hand", kX, 50);
+  pad.body_area = "forefinger_pad_d";
+  t.Update(0, {palm, PartOnEnv("hand", "wall", -kX, 30)}, {}, nullptr);
+  EXPECT_EQ(t.episodes()[0].body_area, "palm_d");
+  t.Update(1, {pad, PartOnEnv("hand", "wall", -kX, 50)}, {}, nullptr);
+  t.Update(2, {palm, PartOnEnv("hand", "wall", -kX, 30)}, {}, nullptr);
+  ASSERT_EQ(t.episodes().size(), 1u);
+  EXPECT_EQ(t.episodes()[0].body_area, "forefinger_pad_d");
+  EXPECT_EQ(t.episodes()[0].peak_step, 1);
+  EXPECT_DOUBLE_EQ(t.episodes()[0].peak_force, 50);
 }
 
 // Tests that a part pushed by a link with no other contact, or with a robot link touching the
