@@ -2,7 +2,8 @@
 // The compliant contact law (thesis Sec. 2.2.1: the environment as a spring k_e): a normal force
 // from penetration depth and its rate, Hunt-Crossley style, f_n = k d^n (1 + c ddot), with the
 // linear case n = 1 giving the ISO/TS 15066 effective spring F = k_eff * compression; and
-// Coulomb friction, regularized or with elastic stiction. Geometry (depth, normal, point) comes from the collision module.
+// Coulomb friction, regularized or with elastic stiction. Geometry (depth, normal, point)
+// comes from the collision module.
 #include <string>
 
 #include <Eigen/Core>

@@ -174,11 +174,10 @@ int l_robot(lua_State* L) {
         has_contact ? OptStringField(L, contact_table, "friction_model", "stiction", ctx + " contact")
                     : "stiction";
     ScriptContext& context = GetContext(L);
-    auto from_set = [&](const char* key) {
-      context.used_sets.insert(key);
-      return context.sets[key];
-    };
-    if (context.sets.count("friction_model")) friction_model = from_set("friction_model");
+    if (context.sets.count("friction_model")) {
+      friction_model = context.sets["friction_model"];
+      context.used_sets.insert("friction_model");
+    }
     if (friction_model == "regularized")
       contact_options.friction_model = contact::FrictionModel::kRegularized;
     else if (friction_model != "stiction")
