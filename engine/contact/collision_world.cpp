@@ -1,6 +1,7 @@
 #include "contact/collision_world.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -65,6 +66,29 @@ double HullArea(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3
   return std::abs(area) / 2;
 }
 
+// The farthest point of a shape from its frame's origin (planes are never moved: 0).
+double BoundingRadius(const Shape& shape, const geometry::TriangleMesh* mesh) {
+  const Eigen::Vector3d& s = shape.size;
+  switch (shape.type) {
+    case ShapeType::kBox: return 0.5 * s.norm();
+    case ShapeType::kSphere: return s.x();
+    case ShapeType::kCapsule: return s.x() + 0.5 * s.y();
+    case ShapeType::kCylinder: return std::hypot(s.x(), 0.5 * s.y());
+    case ShapeType::kPlane: return 0;
+    case ShapeType::kMesh: {
+      double r = 0;
+      for (const auto& v : mesh->vertices) r = std::max(r, v.norm());
+      return r;
+    }
+  }
+  return 0;
+}
+
+bool BoxesOverlap(const double* a, const double* b) {
+  return a[0] <= b[1] && b[0] <= a[1] && a[2] <= b[3] && b[2] <= a[3] && a[4] <= b[5] &&
+         b[4] <= a[5];
+}
+
 // ODE 0.16 without libccd has no collider for these class pairs (dCollide returns no points).
 bool NeedsMeshProxy(int class1, int class2) {
   auto round = [](int c) { return c == dCylinderClass || c == dCapsuleClass; };
@@ -117,8 +141,22 @@ struct CollisionWorld::Impl {
     bool placeable;
     int compound;           // -1: on its own
     dGeomID proxy;          // capsules and cylinders: a triangle mesh of the same shape, in no space
+    // The broad phase (see SetBroadPhaseMargin): the farthest point of the shape from the geom
+    // origin, the pose set last and whether ODE has it yet, the pose the candidates were
+    // found at, and the ODE box at that pose grown by the margin.
+    double radius = 0;
+    Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+    bool posed = true;
+    Eigen::Isometry3d X_ref = Eigen::Isometry3d::Identity();
+    std::array<double, 6> box_ref{};
   };
   std::vector<Geom> geoms;
+  double margin = kDefaultBroadPhaseMargin;
+  // Candidates of the broad phase per (group a, group b), valid while every geom stays within
+  // half the margin of its X_ref; cleared when one leaves it (or a geom is added).
+  bool candidates_valid = false;
+  std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> candidates;
+  CollisionWorld::Stats stats;
   // One ODE point of a pair, with the keys its patch is merged by (compound, or -1 - geom id).
   struct RawPoint {
     int key_a, key_b, geom_a, geom_b, order;
@@ -151,6 +189,70 @@ struct CollisionWorld::Impl {
   std::vector<std::unique_ptr<MeshData>> meshes;
   std::set<std::pair<int, int>> excluded;
 
+  // Hands geom id's last pose to ODE, if it has not got it yet.
+  void PushPose(int id) {
+    Geom& g = geoms[id];
+    if (g.posed || !g.placeable) return;
+    const Eigen::Vector3d p = g.X_WG.translation();
+    dGeomSetPosition(g.id, p.x(), p.y(), p.z());
+    dMatrix3 R;
+    ToOdeRotation(g.X_WG.linear(), R);
+    dGeomSetRotation(g.id, R);
+    g.posed = true;
+    ++stats.poses_handed;
+  }
+
+  // Every geom at its current pose becomes the reference; its ODE box grows by the margin.
+  void Rebase() {
+    for (size_t id = 0; id < geoms.size(); ++id) {
+      Geom& g = geoms[id];
+      PushPose(static_cast<int>(id));
+      g.X_ref = g.X_WG;
+      dGeomGetAABB(g.id, g.box_ref.data());
+      for (int k = 0; k < 6; ++k) g.box_ref[k] += (k % 2 ? 1 : -1) * margin;
+    }
+    candidates.clear();
+    candidates_valid = true;
+    ++stats.broad_phase_builds;
+  }
+
+  // The pairs of two groups whose grown reference boxes overlap, not excluded, by (a, b).
+  const std::vector<std::pair<int, int>>& Candidates(int group_a, int group_b) {
+    if (!candidates_valid) Rebase();
+    auto [it, inserted] = candidates.try_emplace({group_a, group_b});
+    if (!inserted) return it->second;
+    for (size_t a = 0; a < geoms.size(); ++a) {
+      if (geoms[a].group != group_a) continue;
+      for (size_t b = 0; b < geoms.size(); ++b) {
+        if (geoms[b].group != group_b) continue;
+        const int ia = static_cast<int>(a), ib = static_cast<int>(b);
+        if (!excluded.empty() && excluded.count({std::min(ia, ib), std::max(ia, ib)})) continue;
+        if (BoxesOverlap(geoms[a].box_ref.data(), geoms[b].box_ref.data()))
+          it->second.emplace_back(ia, ib);
+      }
+    }
+    return it->second;
+  }
+
+  // ODE's points of one pair, o1 of group a (the normal points from b into a).
+  void CollidePair(dGeomID o1, dGeomID o2, int id1, int id2) {
+    if (NeedsMeshProxy(dGeomGetClass(o1), dGeomGetClass(o2))) {
+      // Replace one side by its mesh at the same pose; trimesh-capsule and trimesh-cylinder
+      // are native, and o1 stays first so the normal keeps its sense.
+      dGeomID& side = geoms[id1].proxy ? o1 : o2;
+      const dGeomID proxy = geoms[side == o1 ? id1 : id2].proxy;
+      const dReal* p = dGeomGetPosition(side);
+      dGeomSetPosition(proxy, p[0], p[1], p[2]);
+      dGeomSetRotation(proxy, dGeomGetRotation(side));
+      side = proxy;
+    }
+    ++stats.narrow_phase_pairs;
+    const int n = dCollide(o1, o2, kMaxPointsPerPair, points.data(), sizeof(dContactGeom));
+    const int key_a = geoms[id1].compound >= 0 ? geoms[id1].compound : -1 - id1;
+    const int key_b = geoms[id2].compound >= 0 ? geoms[id2].compound : -1 - id2;
+    for (int i = 0; i < n; ++i) raw.push_back({key_a, key_b, id1, id2, i, points[i]});
+  }
+
   dSpaceID Space(int group) {
     auto it = spaces.find(group);
     if (it != spaces.end()) return it->second;
@@ -181,6 +283,7 @@ int CollisionWorld::Add(const Shape& shape, int group, const Eigen::Isometry3d& 
   };
   dGeomID geom = nullptr;
   bool placeable = true;
+  geometry::TriangleMesh mesh;
   switch (shape.type) {
     case ShapeType::kBox:
       require(s.minCoeff() > 0 && s.allFinite(), "a box needs three positive side lengths");
@@ -207,7 +310,7 @@ int CollisionWorld::Add(const Shape& shape, int group, const Eigen::Isometry3d& 
       break;
     }
     case ShapeType::kMesh: {
-      const geometry::TriangleMesh mesh = geometry::LoadMesh(shape.mesh_path);
+      mesh = geometry::LoadMesh(shape.mesh_path);
       if (mesh.triangles.empty())
         throw Error("mesh '" + shape.mesh_path + "' has no faces");
       geom = dCreateTriMesh(space, impl_->AddMeshData(mesh), nullptr, nullptr, nullptr);
@@ -224,26 +327,54 @@ int CollisionWorld::Add(const Shape& shape, int group, const Eigen::Isometry3d& 
   // The geom's data pointer holds its id, so collision callbacks map back without a search.
   dGeomSetData(geom, reinterpret_cast<void*>(static_cast<intptr_t>(id)));
   if (proxy) dGeomSetData(proxy, reinterpret_cast<void*>(static_cast<intptr_t>(id)));
-  impl_->geoms.push_back({geom, group, placeable, compound, proxy});
-  if (placeable) SetPose(id, X_WG);
+  Impl::Geom g{geom, group, placeable, compound, proxy};
+  g.radius = BoundingRadius(shape, &mesh);
+  impl_->geoms.push_back(g);
+  impl_->candidates_valid = false;
+  if (placeable) {
+    SetPose(id, X_WG);
+    impl_->PushPose(id);
+  }
   return id;
 }
 
 void CollisionWorld::SetPose(int geom, const Eigen::Isometry3d& X_WG) {
-  const Impl::Geom& g = impl_->geoms.at(geom);
+  Impl::Geom& g = impl_->geoms.at(geom);
   if (!g.placeable) throw Error("collision world: a plane cannot be moved");
-  const Eigen::Vector3d p = X_WG.translation();
-  dGeomSetPosition(g.id, p.x(), p.y(), p.z());
-  dMatrix3 R;
-  ToOdeRotation(X_WG.linear(), R);
-  dGeomSetRotation(g.id, R);
+  g.X_WG = X_WG;
+  g.posed = false;
+  if (impl_->margin == 0) {
+    impl_->PushPose(geom);
+    return;
+  }
+  // Every point of the shape (within `radius` of the origin) moved by at most |dp| +
+  // ||R - R_ref||_F radius since the candidates were found (||.||_2 <= ||.||_F). Beyond half
+  // the margin a pair left out could be closer than the margin: find them again.
+  if (impl_->candidates_valid) {
+    const double moved = (X_WG.translation() - g.X_ref.translation()).norm() +
+                         (X_WG.linear() - g.X_ref.linear()).norm() * g.radius;
+    if (!(moved <= 0.5 * impl_->margin)) impl_->candidates_valid = false;
+  }
 }
+
+void CollisionWorld::SetBroadPhaseMargin(double margin) {
+  if (!(margin >= 0) || !std::isfinite(margin))
+    throw Error("collision world: broad_phase_margin must be a finite number >= 0 m (got " +
+                std::to_string(margin) + ")");
+  for (int id = 0; id < num_geoms(); ++id) impl_->PushPose(id);
+  impl_->margin = margin;
+  impl_->candidates_valid = false;
+}
+
+double CollisionWorld::broad_phase_margin() const { return impl_->margin; }
+CollisionWorld::Stats CollisionWorld::stats() const { return impl_->stats; }
 
 int CollisionWorld::num_geoms() const { return static_cast<int>(impl_->geoms.size()); }
 int CollisionWorld::group(int geom) const { return impl_->geoms.at(geom).group; }
 
 void CollisionWorld::ExcludePair(int geom_a, int geom_b) {
   impl_->excluded.insert({std::min(geom_a, geom_b), std::max(geom_a, geom_b)});
+  impl_->candidates.clear();
 }
 
 std::vector<ContactPatch> CollisionWorld::Collide(int group_a, int group_b) const {
@@ -257,38 +388,39 @@ void CollisionWorld::Collide(int group_a, int group_b, std::vector<ContactPatch>
   if (a == impl_->spaces.end() || b == impl_->spaces.end()) return;
   Impl& im = *impl_;
   im.raw.clear();
-  struct Context {
-    Impl* impl;
-    int group_a;
-  } context{&im, group_a};
-  auto callback = [](void* data, dGeomID o1, dGeomID o2) {
-    auto* c = static_cast<Context*>(data);
-    Impl& w = *c->impl;
-    int id1 = static_cast<int>(reinterpret_cast<intptr_t>(dGeomGetData(o1)));
-    int id2 = static_cast<int>(reinterpret_cast<intptr_t>(dGeomGetData(o2)));
-    if (!w.excluded.empty() && w.excluded.count({std::min(id1, id2), std::max(id1, id2)})) return;
-    // Order the pair as (group a, group b) so the normal points from b into a.
-    if (w.geoms[id1].group != c->group_a) {
-      std::swap(o1, o2);
-      std::swap(id1, id2);
+  if (im.margin > 0) {
+    // The broad phase: only pairs whose grown reference boxes overlap can touch; ODE gets the
+    // poses of their geoms, and a pair reaches the narrow phase when its boxes overlap now, as
+    // in ODE's spaces.
+    for (const auto& [ia, ib] : im.Candidates(group_a, group_b)) {
+      im.PushPose(ia);
+      im.PushPose(ib);
+      dReal box_a[6], box_b[6];
+      dGeomGetAABB(im.geoms[ia].id, box_a);
+      dGeomGetAABB(im.geoms[ib].id, box_b);
+      if (BoxesOverlap(box_a, box_b)) im.CollidePair(im.geoms[ia].id, im.geoms[ib].id, ia, ib);
     }
-    if (NeedsMeshProxy(dGeomGetClass(o1), dGeomGetClass(o2))) {
-      // Replace one side by its mesh at the same pose; trimesh-capsule and trimesh-cylinder
-      // are native, and o1 stays first so the normal keeps its sense.
-      dGeomID& side = w.geoms[id1].proxy ? o1 : o2;
-      const dGeomID proxy = w.geoms[side == o1 ? id1 : id2].proxy;
-      const dReal* p = dGeomGetPosition(side);
-      dGeomSetPosition(proxy, p[0], p[1], p[2]);
-      dGeomSetRotation(proxy, dGeomGetRotation(side));
-      side = proxy;
-    }
-    const int n = dCollide(o1, o2, kMaxPointsPerPair, w.points.data(), sizeof(dContactGeom));
-    const int key_a = w.geoms[id1].compound >= 0 ? w.geoms[id1].compound : -1 - id1;
-    const int key_b = w.geoms[id2].compound >= 0 ? w.geoms[id2].compound : -1 - id2;
-    for (int i = 0; i < n; ++i) w.raw.push_back({key_a, key_b, id1, id2, i, w.points[i]});
-  };
-  dSpaceCollide2(reinterpret_cast<dGeomID>(a->second), reinterpret_cast<dGeomID>(b->second),
-                 &context, callback);
+  } else {
+    struct Context {
+      Impl* impl;
+      int group_a;
+    } context{&im, group_a};
+    auto callback = [](void* data, dGeomID o1, dGeomID o2) {
+      auto* c = static_cast<Context*>(data);
+      Impl& w = *c->impl;
+      int id1 = static_cast<int>(reinterpret_cast<intptr_t>(dGeomGetData(o1)));
+      int id2 = static_cast<int>(reinterpret_cast<intptr_t>(dGeomGetData(o2)));
+      if (!w.excluded.empty() && w.excluded.count({std::min(id1, id2), std::max(id1, id2)})) return;
+      // Order the pair as (group a, group b) so the normal points from b into a.
+      if (w.geoms[id1].group != c->group_a) {
+        std::swap(o1, o2);
+        std::swap(id1, id2);
+      }
+      w.CollidePair(o1, o2, id1, id2);
+    };
+    dSpaceCollide2(reinterpret_cast<dGeomID>(a->second), reinterpret_cast<dGeomID>(b->second),
+                   &context, callback);
+  }
   // dSpaceCollide2 visits pairs in an order that depends on the spaces' internals: sort the
   // points so that patches, and the forces summed from them, are deterministic.
   std::sort(im.raw.begin(), im.raw.end(), [](const Impl::RawPoint& x, const Impl::RawPoint& y) {

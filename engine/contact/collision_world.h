@@ -23,6 +23,9 @@
 
 namespace clampsim::contact {
 
+// The broad phase's default margin, m (CollisionWorld::SetBroadPhaseMargin).
+constexpr double kDefaultBroadPhaseMargin = 0.01;
+
 enum class ShapeType { kBox, kSphere, kCapsule, kCylinder, kPlane, kMesh };
 
 struct Shape {
@@ -71,6 +74,22 @@ class CollisionWorld {
   void Collide(int group_a, int group_b, std::vector<ContactPatch>* out) const;
   // Excludes a pair of geoms from Collide (e.g. adjacent robot links).
   void ExcludePair(int geom_a, int geom_b);
+
+  // The broad phase. With a margin > 0, Collide tests only candidate pairs: those whose ODE
+  // boxes, grown by the margin, overlapped at the poses they were found at. They are found
+  // again when any geom has moved (translation plus rotation times the shape's radius) by more
+  // than half the margin since, so a pair left out is always more than the margin apart and
+  // Collide returns exactly what ODE's spaces find. Poses are handed to ODE only for the geoms
+  // of candidate pairs. Margin 0: every evaluation collides the groups' spaces
+  // (dSpaceCollide2), every pose handed to ODE as it is set. Throws Error unless finite >= 0.
+  void SetBroadPhaseMargin(double margin);
+  double broad_phase_margin() const;
+  struct Stats {
+    long long broad_phase_builds = 0;   // times the candidates were found
+    long long narrow_phase_pairs = 0;   // geom pairs passed to ODE's colliders
+    long long poses_handed = 0;         // geom poses handed to ODE
+  };
+  Stats stats() const;
 
  private:
   struct Impl;

@@ -322,6 +322,7 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
   if (!(options.v_slip > 0)) throw Error("contact: v_slip must be > 0 m/s");
   if (!(options.stiction_ratio > 0) || !std::isfinite(options.stiction_ratio))
     throw Error("contact: stiction_ratio must be a finite number > 0");
+  im.world.SetBroadPhaseMargin(options.broad_phase_margin);
   const robot::RobotDescription& d = robot.description();
   int next_compound = 0;
   for (size_t l = 0; l < d.links.size(); ++l) {

@@ -88,6 +88,10 @@ struct ContactOptions {
   FrictionModel friction_model = FrictionModel::kStiction;
   // Stiction's tangential stiffness over the normal law's (contact_law.h CalcStictionGains).
   double stiction_ratio = 10;
+  // CollisionWorld's broad phase, m: pairs farther apart than this skip ODE's narrow phase
+  // until something has moved by half of it (0: every pair tested at every evaluation). The
+  // forces are the same either way; only the work differs.
+  double broad_phase_margin = kDefaultBroadPhaseMargin;
   // Pairs never checked, by name (a robot link, a body part or an environment part each).
   std::vector<std::pair<std::string, std::string>> excluded_pairs;
 };

@@ -77,7 +77,7 @@ JointImpedanceController::JointImpedanceController(const Eigen::VectorXd& q_d,
 Eigen::VectorXd JointImpedanceController::CalcTorque(const ControlInput& input,
                                                      const robot::RigidModel& model) {
   const JointSensors& s = input.sensors;
-  const Eigen::VectorXd mbar_diag = model.CalcMbar(s.q).diagonal();
+  const Eigen::VectorXd mbar_diag = model.CalcMbarDiagonal(s.q);
   const Eigen::VectorXd damping =
       2 * damping_ratio_.cwiseProduct(stiffness_.cwiseProduct(mbar_diag).cwiseSqrt());
   return stiffness_.cwiseProduct(target(s.t) - s.q) +

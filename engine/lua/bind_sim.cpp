@@ -185,22 +185,26 @@ int l_robot(lua_State* L) {
                   "' is unknown (known: stiction, regularized)");
     const bool stiction = contact_options.friction_model == contact::FrictionModel::kStiction;
     const double kHuge = std::numeric_limits<double>::max();
-    for (const auto& [key, value, applies] :
-         {std::tuple{"v_slip", &contact_options.v_slip, !stiction},
-          std::tuple{"stiction_ratio", &contact_options.stiction_ratio, stiction}}) {
+    // v_slip and stiction_ratio must be > 0; a broad-phase margin of 0 switches it off.
+    for (const auto& [key, value, applies, lo_open] :
+         {std::tuple{"v_slip", &contact_options.v_slip, !stiction, true},
+          std::tuple{"stiction_ratio", &contact_options.stiction_ratio, stiction, true},
+          std::tuple{"broad_phase_margin", &contact_options.broad_phase_margin, true, false}}) {
       const bool given = (has_contact && HasField(L, contact_table, key)) || context.sets.count(key);
       if (given && !applies)
         throw Error((context.sets.count(key) ? "--set " + std::string(key) : ctx + " contact: " + key) +
                     " applies only to friction_model = '" + (stiction ? "regularized" : "stiction") +
                     "' (friction_model is '" + friction_model + "')");
-      if (has_contact) *value = OptRangeField(L, contact_table, key, *value, 0, kHuge, true, ctx + " contact");
+      if (has_contact)
+        *value = OptRangeField(L, contact_table, key, *value, 0, kHuge, lo_open, ctx + " contact");
       *value = SetOr(context, key, *value);
-      CheckRange(*value, 0, kHuge, true, ctx + " contact: " + key);
+      CheckRange(*value, 0, kHuge, lo_open, ctx + " contact: " + key);
     }
     if (has_contact) {
       contact_options.robot_material =
           ReadMaterial(L, contact_table, ctx + " contact",
-                       {"v_slip", "exclude", "friction_model", "stiction_ratio"},
+                       {"v_slip", "exclude", "friction_model", "stiction_ratio",
+                        "broad_phase_margin"},
                        contact_options.robot_material);
       if (lua_getfield(L, -1, "exclude") == LUA_TTABLE) {
         for (int i = 1; i <= static_cast<int>(lua_rawlen(L, -1)); ++i) {

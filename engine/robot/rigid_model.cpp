@@ -156,6 +156,24 @@ Eigen::MatrixXd RigidModel::CalcMbar(const Eigen::VectorXd& q) const {
   return M;
 }
 
+Eigen::VectorXd RigidModel::CalcMbarDiagonal(const Eigen::VectorXd& q) const {
+  impl_->SetQ(q);
+  // M_ii = H_i^T R_B H_i: joint i's hinge column (the spatial velocity of its body B per unit
+  // u_i, in G, about B's origin) through the composite inertia of B and everything outboard
+  // of it, about the same point.
+  SimTK::Array_<SimTK::SpatialInertia, SimTK::MobilizedBodyIndex> R;
+  impl_->matter.calcCompositeBodyInertias(impl_->state, R);
+  const int n = num_dofs();
+  Eigen::VectorXd d(n);
+  for (int i = 0; i < n; ++i) {
+    const SimTK::MobilizedBody& body = impl_->tree.joint_bodies[i];
+    const SimTK::SpatialVec H = body.getHCol(impl_->state, SimTK::MobilizerUIndex(0));
+    const SimTK::SpatialVec h = R[body.getMobilizedBodyIndex()] * H;
+    d(i) = ~H[0] * h[0] + ~H[1] * h[1] + impl_->armature(i);
+  }
+  return d;
+}
+
 Eigen::MatrixXd RigidModel::CalcLambda(int link, const Eigen::Vector3d& p_L,
                                        const Eigen::VectorXd& q) const {
   const Eigen::MatrixXd J = CalcJacobian(link, p_L, q);

@@ -42,6 +42,9 @@ class RigidModel {
   Eigen::VectorXd CalcCoriolisTorques(const Eigen::VectorXd& q,
                                       const Eigen::VectorXd& qdot) const;    // C(q, qdot) qdot
   Eigen::MatrixXd CalcMbar(const Eigen::VectorXd& q) const;  // M + (I + K_T)^-1 B (2.14)
+  // The diagonal of CalcMbar in O(n) (composite-body inertias), for controllers that need no
+  // more of it.
+  Eigen::VectorXd CalcMbarDiagonal(const Eigen::VectorXd& q) const;
   // Operational-space inertia (J Mbar^-1 J^T)^-1 of a point on a link (2.68), 6 x 6.
   Eigen::MatrixXd CalcLambda(int link, const Eigen::Vector3d& p_L,
                              const Eigen::VectorXd& q) const;

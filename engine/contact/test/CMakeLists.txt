@@ -1,1 +1,2 @@
 clampsim_add_test(contact_test SOURCES contact_test.cpp LIBS clampsim_contact clampsim_geometry clampsim_robot)
+clampsim_add_test(broad_phase_test SOURCES broad_phase_test.cpp LIBS clampsim_contact clampsim_geometry)

@@ -216,7 +216,7 @@ TEST(RobotDescriptionTest, BadPrimitivesAreNamed) {
   EXPECT_EQ(CollisionPrimitivesPath("/a/b/link.stl"), "/a/b/link.primitives");
 }
 
-// Tests M-bar = M + (I + K_T)^-1 B (2.14) and Lambda = (J Mbar^-1 J^T)^-1 (2.68) on the Panda.
+// Tests M-bar = M + (I + K_T)^-1 B (2.14), its O(n) diagonal, and Lambda = (J Mbar^-1 J^T)^-1 (2.68) on the Panda.
 TEST(RobotDescriptionTest, MbarAndLambdaFollowTheirDefinitions) {
   const RobotDescription panda =
       LoadUrdf(std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/panda.urdf");
@@ -234,6 +234,13 @@ TEST(RobotDescriptionTest, MbarAndLambdaFollowTheirDefinitions) {
       const double armature = i == j ? (0.2 + 0.1 * i) / (2.0 + i) : 0.0;
       EXPECT_NEAR(Mbar(i, j), M(i, j) + armature, 1e-14);
     }
+  }
+  // The O(n) diagonal (composite-body inertias) against the full matrix's, at random q.
+  std::srand(7);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::VectorXd q_r = 2.5 * Eigen::VectorXd::Random(7);
+    const Eigen::VectorXd d = model.CalcMbarDiagonal(q_r), full = model.CalcMbar(q_r).diagonal();
+    for (int i = 0; i < 7; ++i) EXPECT_NEAR(d(i), full(i), 1e-12 * full.maxCoeff()) << trial;
   }
   const int flange = panda.FindLink("panda_link8");
   const Eigen::MatrixXd J = model.CalcJacobian(flange, Eigen::Vector3d::Zero(), q);
