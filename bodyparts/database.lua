@@ -17,7 +17,9 @@
 -- end joint 220, back of the hand 190 N/cm^2; no transient values for skull and face; A.3.2).
 -- The values are the 75th percentile of pain onset in one study of 100 adults (footnote a).
 -- A contact on an area uses its region's k_eff as tissue stiffness: Table A.2 gives no
--- per-area stiffness (an area may set its own `k_eff`, N/m, with its source).
+-- per-area stiffness (an area may set its own `k_eff`, N/m, with its source). An area the
+-- table does not have (the foot) sets table_a2 = false, has no number, and says in `note`
+-- where its assumed limits come from.
 --
 -- Items: the thesis' configuration items, Table 3.3 (sizes from Tilley's anthropometric tables,
 -- 1st to 99th percentile of US adults 20-65; f_max as the thesis attaches it). size_min: no
@@ -81,6 +83,16 @@ return {
     area(27, "kneecap",                 "kneecap",                    "thighs_and_knees",   220, true, false),
     area(28, "middle_of_shin",          "middle of shin",             "lower_legs",         220, true, false),
     area(29, "calf_muscle",             "calf muscle",                "lower_legs",         210, true, false),
+    -- Not in Table A.2: the foot. Table A.2 and Annex A stop at the lower legs, but a robot
+    -- reaching low meets the human model's feet. Assumption of this project: the foot takes
+    -- the limits of its neighbouring region, the lower legs (F_qs 130 N, the region's), and
+    -- the lower of that region's two area pressures, the calf muscle's 210 N/cm^2 (transient
+    -- 2 p_qs), since no study behind the standard measured the foot. The ISO report marks it.
+    { id = "foot", name = "foot (not in Table A.2)", region = "lower_legs", p_qs = 210e4,
+      p_transient = 2 * 210e4, table_a2 = false,
+      note = "not in ISO/TS 15066 Table A.2: limits assumed from the lower legs (F_qs 130 N, " ..
+             "the calf muscle's p_qs 210 N/cm^2)",
+      source = "assumption, from " .. a2 .. " lower legs" },
   },
   items = {
     -- A flat hand: 11 x 8.5 x 3 cm box (palm and fingers together), within [1.3, 11.7] cm.

@@ -596,11 +596,12 @@ HumanModel BuildHuman(const Anthropometry& t, const HumanOptions& o) {
     gsh.areas = {"middle_of_shin", "calf_muscle"};
     gsh.area_at = [](const Eigen::Vector3d& q) { return q.x() < 0 ? 1 : 0; };
     sh.geometries.push_back(std::move(gsh));
-    // Table A.2 has no area on the foot: it takes the shin's, of its region.
+    // Table A.2 has no area on the foot: its own "foot", of the lower legs' region, with
+    // limits assumed from that region (bodyparts/database.lua).
     SegmentGeometry foot = Geometry(
         "foot" + sfx, contact::Shape::Box(foot_length, foot_breadth, ankle),
         Eigen::Vector3d(foot_length * (0.5 - A("heel")), 0, -shank - ankle / 2), "lower_legs");
-    foot.areas = {"middle_of_shin"};
+    foot.areas = {"foot"};
     sh.geometries.push_back(std::move(foot));
     h.segments.push_back(std::move(sh));
   }

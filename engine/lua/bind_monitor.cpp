@@ -245,17 +245,19 @@ int l_clamp_oracle(lua_State* L) {
   });
 }
 
-// sim:set_clamp_truth{angle = 3 pi / 4, min_force = 1, horizon = 1}: the truth's thresholds
+// sim:set_clamp_truth{angle = 3 pi / 4, min_force = 1, release_fraction = 0.5, horizon = 1}:
+// the truth's thresholds
 // (sim/clamp_truth.h), before the run.
 int l_set_clamp_truth(lua_State* L) {
   return Guard(L, [L] {
     const std::string ctx = "sim:set_clamp_truth";
     sim::Simulation& sim = *CheckSim(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
-    CheckKeys(L, 2, {"angle", "min_force", "horizon"}, ctx);
+    CheckKeys(L, 2, {"angle", "min_force", "release_fraction", "horizon"}, ctx);
     sim::ClampTruthOptions o;
     o.angle = OptNumberField(L, 2, "angle", o.angle, ctx);
     o.min_force = OptNumberField(L, 2, "min_force", o.min_force, ctx);
+    o.release_fraction = OptNumberField(L, 2, "release_fraction", o.release_fraction, ctx);
     o.horizon = OptNumberField(L, 2, "horizon", o.horizon, ctx);
     sim.SetClampTruthOptions(o);
     return 0;

@@ -196,14 +196,19 @@ scene::BodyPartDatabase LoadBodyPartDatabase(lua_State* L, const std::string& pa
     if (!lua_istable(L, -1)) throw Error(where + " must be a table");
     CheckKeys(L, -1,
               {"id", "number", "name", "region", "p_qs", "p_transient", "dominant_side_specific",
-               "k_eff", "source"},
+               "k_eff", "source", "table_a2", "note"},
               where);
     scene::IsoBodyArea a;
     a.id = OptStringField(L, -1, "id", "", where);
     const double kHuge = std::numeric_limits<double>::max();
-    const double number = OptRangeField(L, -1, "number", 0, 1, 29, false, where);
+    a.table_a2 = OptBoolField(L, -1, "table_a2", true, where);
+    // An area of Table A.2 has its number; one outside the table (table_a2 = false) none.
+    if (!a.table_a2 && HasField(L, -1, "number"))
+      throw Error(where + ": an area not in Table A.2 (table_a2 = false) has no number");
+    const double number = a.table_a2 ? OptRangeField(L, -1, "number", 0, 1, 29, false, where) : 0;
     if (number != std::floor(number)) throw Error(where + ": number must be an integer 1..29");
     a.number = static_cast<int>(number);
+    a.note = OptStringField(L, -1, "note", "", where);
     a.name = OptStringField(L, -1, "name", "", where);
     a.region = OptStringField(L, -1, "region", "", where);
     a.p_qs = OptRangeField(L, -1, "p_qs", 0, 0, kHuge, true, where);

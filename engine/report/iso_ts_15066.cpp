@@ -177,6 +177,7 @@ nlohmann::ordered_json ToJson(const IsoReport& report) {
     c["body_part"] = e.body_part;
     c["body_area"] = e.limits.body_area.empty() ? nlohmann::ordered_json()
                                                 : nlohmann::ordered_json(e.limits.body_area);
+    if (!e.limits.area_note.empty()) c["body_area_note"] = e.limits.area_note;
     c["region"] = e.limits.region;
     c["links"] = e.links;
     c["t_start"] = e.t_start;
@@ -247,6 +248,7 @@ std::string FormatTable(const IsoReport& report, size_t max_rows) {
     else
       std::snprintf(buffer, size, "%.1f/%.0f %s", peak, limit, VerdictName(v));
   };
+  std::vector<std::string> notes;  // areas outside Table A.2 shown, with their notes, once each
   for (size_t i = 0; i < report.contacts.size() && i < max_rows; ++i) {
     const ContactEpisode& e = report.contacts[i];
     char transient[48], qs[48], p_transient[48], p_qs[48];
@@ -262,7 +264,12 @@ std::string FormatTable(const IsoReport& report, size_t max_rows) {
             e.transient_pressure);
     phase(p_qs, sizeof p_qs, e.quasi_static_has_pressure, e.quasi_static_peak_pressure * 1e-4,
           e.limits.pressure_limit * 1e-4, e.quasi_static_pressure);
-    const std::string& where = e.limits.body_area.empty() ? e.limits.region : e.limits.body_area;
+    std::string where = e.limits.body_area.empty() ? e.limits.region : e.limits.body_area;
+    if (!e.limits.area_note.empty()) {  // marked "*", its limits assumed (note below)
+      where += "*";
+      const std::string note = "  * " + e.limits.body_area + ": " + e.limits.area_note + "\n";
+      if (std::find(notes.begin(), notes.end(), note) == notes.end()) notes.push_back(note);
+    }
     std::snprintf(line, sizeof line,
                   "  %-10s %-20s %8.3f %8.3f%s %8.1f %-18s %-18s %-18s %-18s %s\n",
                   e.body_part.c_str(), where.c_str(), e.t_start, e.duration,
@@ -272,6 +279,7 @@ std::string FormatTable(const IsoReport& report, size_t max_rows) {
   }
   if (report.contacts.size() > max_rows)
     out << "  ... " << report.contacts.size() - max_rows << " more in summary.json\n";
+  for (const std::string& note : notes) out << note;
   return out.str();
 }
 

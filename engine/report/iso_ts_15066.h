@@ -25,6 +25,9 @@ struct IsoLimits {
   std::string region;        // ISO/TS 15066 Annex A body region
   double F_qs = 0;           // quasi-static force limit, N
   std::string body_area;     // Table A.2 area id ("palm_d"); "": the part has no areas
+  // Non-empty: the area is not in Table A.2 (the foot) and its limits are assumed; says
+  // from what (the database's `note`). The report prints it with the area.
+  std::string area_note;
   double pressure_limit = 0; // quasi-static pressure limit p_qs, N/m^2; 0: none (no area)
   // Transient pressure limit, N/m^2 (2 p_qs); 0 with a pressure_limit: the area permits no
   // transient contact, so any contact in the transient phase fails on pressure.

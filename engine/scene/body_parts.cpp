@@ -43,7 +43,15 @@ BodyPartDatabase::BodyPartDatabase(std::string source, std::vector<IsoRegion> re
       Require(areas_[j].id != a.id, where + ": id given twice");
     Require(a.k_eff >= 0 && std::isfinite(a.k_eff), where + ": k_eff must be finite and >= 0 N/m");
     if (a.k_eff == 0) a.k_eff = region(a.region).k_eff;
-    Require(a.number > 0, where + ": number must be Table A.2's positive number");
+    if (a.table_a2) {
+      Require(a.number > 0, where + ": number must be Table A.2's positive number");
+      Require(a.note.empty(), where + ": a note belongs to an area not in Table A.2 (table_a2 = false)");
+    } else {
+      Require(a.number == 0, where + ": an area not in Table A.2 (table_a2 = false) has no number");
+      Require(!a.note.empty(), where + ": an area not in Table A.2 (table_a2 = false) needs a note "
+                                       "saying where its limits come from");
+    }
+    region(a.region);  // must exist
     Require(a.p_qs > 0 && std::isfinite(a.p_qs),
             where + ": p_qs must be a positive, finite pressure in N/m^2");
     Require(a.p_transient >= 0 && std::isfinite(a.p_transient),

@@ -26,7 +26,7 @@ struct IsoRegion {
 // pressure limits.
 struct IsoBodyArea {
   std::string id;      // snake_case, e.g. "palm_d"
-  int number = 0;      // Table A.2's number, 1..29
+  int number = 0;      // Table A.2's number, 1..29; 0 for an area not in the table
   std::string name;    // as the table names it, e.g. "palm (dominant side)"
   std::string region;  // IsoRegion name
   double p_qs = 0;          // quasi-static pressure limit, N/m^2
@@ -36,6 +36,10 @@ struct IsoBodyArea {
   // database fills it in; contact faces get 2 k_eff, see sim::BodyPartSpec).
   double k_eff = 0;
   std::string source;
+  // An area Table A.2 does not have (the foot): its limits are assumed, and `note` says from
+  // what (the ISO report shows it with the area).
+  bool table_a2 = true;
+  std::string note;
 };
 
 // A configuration item: a body part as the clamping monitor sees it (thesis Table 3.3), with a

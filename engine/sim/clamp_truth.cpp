@@ -35,6 +35,7 @@ struct Push {
 void CheckClampTruthOptions(const ClampTruthOptions& o, const std::string& context) {
   CheckField(o.angle, kPi / 2, kPi, true, context, "angle", "rad");
   CheckField(o.min_force, 0, 1e6, false, context, "min_force", "N");
+  CheckField(o.release_fraction, 0, 1, false, context, "release_fraction", "(of min_force)");
   CheckField(o.horizon, 0, 1e6, false, context, "horizon", "s");
 }
 
@@ -60,9 +61,10 @@ ClampTruth::ClampTruth(const ClampTruthOptions& options, double dt, NamePredicat
 void ClampTruth::Update(std::int64_t step, const std::vector<contact::PairReport>& pairs,
                         const std::vector<PartSupport>& supports,
                         const std::vector<std::string>* flagged_links) {
-  // (contact report, supports) => the normal forces on every body part, above the floor
+  // (contact report, supports) => the normal forces on every body part, above the release
+  // floor (a part not yet clamped needs min_force, below)
   std::map<std::string, std::vector<Push>> pushes;
-  const double floor = options_.min_force;
+  const double floor = options_.release_fraction * options_.min_force;
   for (const contact::PairReport& r : pairs) {
     if (!(r.normal_force >= floor) || r.normal_force <= 0) continue;
     const bool link_is_robot = is_robot_link_(r.link);
@@ -80,11 +82,13 @@ void ClampTruth::Update(std::int64_t step, const std::vector<contact::PairReport
   bool any_clamped = false;
   for (const auto& [part, list] : pushes) {
     PartState& state = parts_[part];
+    // Hysteresis: an episode starts at min_force and lasts down to the release force.
+    const double at_least = state.episode >= 0 ? floor : options_.min_force;
     std::set<std::string> links, against;
     for (const Push& a : list) {
-      if (!a.robot) continue;
+      if (!a.robot || !(a.force >= at_least)) continue;
       for (const Push& b : list) {
-        if (&a == &b || (b.robot && b.what == a.what)) continue;
+        if (&a == &b || (b.robot && b.what == a.what) || !(b.force >= at_least)) continue;
         if (a.d_W.dot(b.d_W) > cos_max) continue;  // angle <= threshold: not opposing
         state.clamped = true;
         const double squeeze = std::min(a.force, b.force);

@@ -1,8 +1,8 @@
 #pragma once
 // Ground truth for clamping, from the step's contact report (Simulation::Contacts()): a body
 // part is clamped when a robot link presses it while it also bears on something that pushes
-// back: an environment part, another robot link, or a support named by the caller (the
-// extension point for a body segment held at a joint limit). Consecutive clamped steps form
+// back: an environment part, another robot link, or a support named by the caller (a human
+// segment pressed past its joint's range bears on its parent through the joint). Consecutive clamped steps form
 // one episode. With a clamp monitor in the run, the truth also scores the monitor: for each
 // true clamp whether its links were flagged before it began and how long before (lead time),
 // and the steps flagged with no clamp following within a horizon.
@@ -37,17 +37,21 @@ struct ClampTruthOptions {
   // 1 N: far below the smallest ISO/TS 15066 force limit (65 N, face), far above the
   // contact law's force at a grazing touch.
   double min_force = 1.0;
+  // Hysteresis: once a part is clamped, its episode lasts while the opposing forces stay at
+  // or above release_fraction x min_force (0.5 N by default), so a steady press near
+  // min_force whose force ripples across it is one episode, not many. 1: no hysteresis.
+  double release_fraction = 0.5;
   // A step the monitor flags is a false alarm when no clamp is under way at it or begins
   // within this time after it, s.
   double horizon = 1.0;
 };
 // Throws Error naming `context`, the field and its value unless angle in (pi/2, pi],
-// min_force in [0, 1e6] N and horizon in [0, 1e6] s (all finite).
+// min_force in [0, 1e6] N, release_fraction in [0, 1] and horizon in [0, 1e6] s (all finite).
 void CheckClampTruthOptions(const ClampTruthOptions& o, const std::string& context);
 
 // Something a body part bears on besides the contact report's pairs: `what` pushes on `part`
-// with `force` N along the unit direction `d_W` (the force on the part). The hook for a
-// segment pressed against a neighbouring segment held at its joint limit (see README.md).
+// with `force` N along the unit direction `d_W` (the force on the part): a segment pressed
+// past its joint's range, the joint's stop on it (Simulation::HumanJointLimitSupports).
 struct PartSupport {
   std::string part, what;
   Eigen::Vector3d d_W = Eigen::Vector3d::UnitZ();
@@ -64,7 +68,9 @@ struct ClampEpisode {
   std::set<std::string> links;      // robot links pressing the part (any step of the episode)
   std::set<std::string> against;    // environment parts, other links or supports it bore on
   std::int64_t start_step = 0;
-  std::optional<std::int64_t> end_step;  // first step no longer clamped; none while it lasts
+  // The first step no longer clamped (a force below the release force or no opposing pair);
+  // none while it lasts.
+  std::optional<std::int64_t> end_step;
   // Peak clamping force, N: at each step, over the opposing pairs, the smaller of the two
   // normal forces (the force both sides squeeze with; the excess of the larger one goes into
   // the part's mount or its motion); its largest value over the episode, and when.
@@ -139,8 +145,8 @@ class ClampTruth {
 class Simulation;
 // The truth over `sim`'s robot links, environment parts and body parts (their regions).
 std::unique_ptr<ClampTruth> MakeClampTruth(const Simulation& sim, const ClampTruthOptions& options);
-// One step from sim.Contacts() and, with a clamp monitor, the links it flags now. Body
-// segments held at a joint limit would be passed here as supports (README.md).
+// One step from sim.Contacts(), the human's joints pressed past their range
+// (Simulation::HumanJointLimitSupports) and, with a clamp monitor, the links it flags now.
 void UpdateClampTruth(const Simulation& sim, ClampTruth* truth);
 
 }  // namespace clampsim::sim

@@ -3,6 +3,8 @@
 // environment parts, the body parts on their mounts, the collaborative zones, scripted
 // external forces), and the contact model over all of them. Internal to engine/sim: the
 // Simulation owns one and runs the control loop over it (see README.md).
+#include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -80,6 +82,13 @@ class SceneAssembly {
   std::vector<std::string> HumanGeometryNames() const;  // the contact names, in order
   void AddHumanForce(int segment, const Eigen::Vector3d& p_S, const Eigen::Vector3d& f_W);
   struct HumanJoints;  // internal (scene_human.cpp): per moving coordinate, its rest angle
+  // The human's joints pressed past their range while a robot link presses the segment beyond
+  // them, as supports of the clamp truth (clamp_truth.h; engine/sim/README.md, "A segment
+  // held at a joint limit"): per such coordinate, the range stop's torque on that segment as
+  // the force at the link's contact point that exerts it, named "joint_limit:<joint>".
+  std::vector<PartSupport> HumanJointLimitSupports(
+      const SimTK::State& s, const std::vector<contact::PairReport>& pairs,
+      const std::function<bool(const std::string&)>& is_robot_link) const;
   // Throws Error naming the body part when one overlaps a part by more than its tolerance.
   void CheckInitialOverlaps(const std::vector<contact::PairReport>& contacts) const;
 
@@ -109,6 +118,8 @@ class SceneAssembly {
     std::vector<SimTK::MobilizedBody> bodies;  // the human's Simbody bodies
     std::vector<int> body_of;                  // per segment: its entry in `bodies`
     std::vector<Eigen::Isometry3d> X_BS;       // per segment: its frame in that body
+    std::vector<int> owner;                    // per body: the segment that moves it
+    std::map<std::string, int> body_of_geometry;  // a segment geometry's body (in `bodies`)
   };
   void SetHumanRestState(SimTK::State* s) const;
   void AddHumanGeometry(std::vector<contact::BodyPartGeometry>* geometry) const;

@@ -57,6 +57,7 @@ struct SceneAssembly::HumanJoints {
     SimTK::MobilizedBodyIndex body;
     int k = 0;
     double K = 0, D = 0, lo = 0, hi = 0, q0 = 0;
+    int segment = -1;  // the segment it moves (its body's owner)
     // The coordinate's entries in the State's q and u (and the mobility forces), set once the
     // model is realized: the force path reads them without a lookup per coordinate.
     int qi = -1, ui = -1;
@@ -73,6 +74,15 @@ struct SceneAssembly::HumanJoints {
 
 namespace {
 
+// The range stop's torque on a coordinate at (q, u), in Simbody's sign: k x (1 + c x_dot)
+// while pressed past a bound by x (Hunt-Crossley), never pulling; 0 within the range.
+double StopTorque(const SceneAssembly::HumanJoints::Joint& j, double q, double u) {
+  const double k = kStopStiffnessFactor * j.K;
+  if (q < j.lo) return std::max(0.0, k * (j.lo - q) * (1 - kStopDissipation * u));
+  if (q > j.hi) return -std::max(0.0, k * (q - j.hi) * (1 + kStopDissipation * u));
+  return 0;
+}
+
 class HumanForceElement final : public SimTK::Force::Custom::Implementation {
  public:
   HumanForceElement(const SimTK::SimbodyMatterSubsystem& matter,
@@ -85,11 +95,7 @@ class HumanForceElement final : public SimTK::Force::Custom::Implementation {
     const SimTK::Vector& us = s.getU();
     for (const auto& j : data_->joints) {
       const double q = qs[j.qi], u = us[j.ui];
-      double tau = -j.K * (q - j.q0) - j.D * u;
-      // Stops: k x (1 + c x_dot) while pressed (x the depth past the bound), never pulling.
-      if (q < j.lo) tau += std::max(0.0, kStopStiffnessFactor * j.K * (j.lo - q) * (1 - kStopDissipation * u));
-      if (q > j.hi) tau -= std::max(0.0, kStopStiffnessFactor * j.K * (q - j.hi) * (1 + kStopDissipation * u));
-      mobility_forces[j.ui] += tau;
+      mobility_forces[j.ui] += -j.K * (q - j.q0) - j.D * u + StopTorque(j, q, u);
     }
     for (const auto& w : data_->weights)
       matter_.getMobilizedBody(w.body).applyForceToBodyPoint(s, w.station, w.f_G, body_forces);
@@ -215,6 +221,7 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
         j.lo = std::min(c.lower / c.sign, c.upper / c.sign);
         j.hi = std::max(c.lower / c.sign, c.upper / c.sign);
         j.q0 = c.rest / c.sign;
+        j.segment = owner[b];
         joints->index[joints->first[owner[b]] + k] = static_cast<int>(joints->joints.size());
         joints->joints.push_back(j);
       }
@@ -223,6 +230,10 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
     joints->weights.push_back({mobod.getMobilizedBodyIndex(), ToVec3(com), -mass[b] * ToVec3(gravity_W_)});
     hb.bodies.push_back(mobod);
   }
+  for (size_t i = 0; i < n; ++i)
+    for (const human::SegmentGeometry& g : m.segments[i].geometries)
+      hb.body_of_geometry[g.name] = hb.body_of[i];
+  hb.owner = owner;
   SimTK::Force::Custom(forces_, new HumanForceElement(matter_, joints));
   human_ = spec;
   human_bodies_ = std::move(hb);
@@ -332,6 +343,49 @@ void SceneAssembly::AddHumanGeometry(std::vector<contact::BodyPartGeometry>* geo
       geometry->push_back(g);
     }
   }
+}
+
+std::vector<PartSupport> SceneAssembly::HumanJointLimitSupports(
+    const SimTK::State& s, const std::vector<contact::PairReport>& pairs,
+    const std::function<bool(const std::string&)>& is_robot_link) const {
+  std::vector<PartSupport> supports;
+  if (!human_) return supports;
+  bool realized = false;
+  for (const HumanJoints::Joint& j : human_joints_->joints) {
+    const double tau = StopTorque(j, s.getQ()[j.qi], s.getU()[j.ui]);
+    if (tau == 0) continue;
+    // The strongest press of a robot link on the body this coordinate moves.
+    const int body = human_bodies_.body_of[j.segment];
+    const contact::PairReport* press = nullptr;
+    for (const contact::PairReport& r : pairs) {
+      const auto g = human_bodies_.body_of_geometry.find(r.part);
+      if (g == human_bodies_.body_of_geometry.end() || g->second != body || !is_robot_link(r.link))
+        continue;
+      if (!press || r.normal_force > press->normal_force) press = &r;
+    }
+    if (!press) continue;
+    if (!realized) system_.realize(s, SimTK::Stage::Position);
+    realized = true;
+    // The coordinate's partial velocity of the contact point C, v = dp_WC/du (m/rad): the
+    // mobility's axis w (the H column's angular part) crossed with the lever from the joint
+    // centre (M's origin), plus the column's linear part (zero for the rotary joints).
+    const SimTK::MobilizedBody& mobod = matter_.getMobilizedBody(j.body);
+    const SimTK::SpatialVec H_F = mobod.getH_FMCol(s, SimTK::MobilizerUIndex(j.k));
+    const SimTK::Transform X_GF =
+        mobod.getParentMobilizedBody().getBodyTransform(s) * mobod.getInboardFrame(s);
+    const SimTK::Vec3 w_W = X_GF.R() * H_F[0];
+    const SimTK::Vec3 p_WM = (mobod.getBodyTransform(s) * mobod.getOutboardFrame(s)).p();
+    const SimTK::Vec3 v_W = X_GF.R() * H_F[1] + w_W % (ToVec3(press->p_WC) - p_WM);
+    const double lever = v_W.norm();  // m: the lever arm about the axis
+    if (!(lever > 1e-6)) continue;    // a press on the axis: the stop holds no force there
+    // The force at C whose generalized force on the coordinate is the stop's torque:
+    // F = tau v / |v|^2, so |F| = |tau| / lever, along sign(tau) v (against the press).
+    const SimTK::Vec3 d_W = (tau > 0 ? 1.0 : -1.0) * v_W / lever;
+    const human::Segment& seg = human_->model.segments[j.segment];
+    supports.push_back({seg.name, "joint_limit:" + seg.joint, Eigen::Vector3d(d_W[0], d_W[1], d_W[2]),
+                        std::abs(tau) / lever});
+  }
+  return supports;
 }
 
 std::vector<std::string> SceneAssembly::HumanGeometryNames() const {

@@ -208,6 +208,16 @@ double Simulation::HumanJointRate(const std::string& coordinate) const {
   return impl_->scene.HumanJointRate(impl_->state(), c);
 }
 
+std::vector<PartSupport> Simulation::HumanJointLimitSupports() const {
+  if (!human() || !impl_->scene.built()) return {};
+  const auto& links = robot().description().links;
+  return impl_->scene.HumanJointLimitSupports(
+      impl_->state(), Contacts(), [&links](const std::string& n) {
+        return std::any_of(links.begin(), links.end(),
+                           [&n](const robot::LinkDescription& l) { return l.name == n; });
+      });
+}
+
 double Simulation::HumanJointReference(const std::string& coordinate) const {
   const auto c = impl_->scene.FindHumanCoordinate(coordinate);
   if (!impl_->scene.built()) return human()->model.segments[c.first].coordinates[c.second].rest;
@@ -307,6 +317,7 @@ void Simulation::EnsureStarted() {
     }
     for (const scene::IsoBodyArea& a : b.areas) {
       limits.body_area = a.id;
+      limits.area_note = a.note;
       limits.pressure_limit = a.p_qs;
       limits.transient_pressure_limit = a.p_transient;
       impl_->iso.AddBodyPart(b.name, limits);
@@ -323,6 +334,7 @@ void Simulation::EnsureStarted() {
           limits.region = a.region;
           limits.F_qs = h->regions.at(a.region).F_qs;
           limits.body_area = a.id;
+          limits.area_note = a.note;  // an area not in Table A.2: its limits assumed
           limits.pressure_limit = a.p_qs;
           limits.transient_pressure_limit = a.p_transient;
           impl_->iso.AddBodyPart(g.name, limits);

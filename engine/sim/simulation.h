@@ -132,6 +132,10 @@ class Simulation {
   double HumanJointAngle(const std::string& coordinate) const;      // anatomical, rad
   double HumanJointRate(const std::string& coordinate) const;       // rad/s
   double HumanJointReference(const std::string& coordinate) const;  // the spring's rest now
+  // The human's joints pressed past their range by a robot link on the segment beyond them,
+  // as the clamp truth's supports on that segment ("joint_limit:<joint>", README.md); none
+  // without a human or before the run.
+  std::vector<PartSupport> HumanJointLimitSupports() const;
   // Queues a minimum-jerk move of the coordinate's rest angle to `angle` over `duration` s,
   // starting when the previous queued move of that coordinate ends (now if none).
   void AddHumanJointTarget(const std::string& coordinate, double angle, double duration);

@@ -69,6 +69,7 @@ nlohmann::ordered_json ClampTruthJson(const ClampTruth& truth) {
   const ClampTruthOptions& o = truth.options();
   nlohmann::ordered_json j = {{"angle", o.angle},
                               {"min_force", o.min_force},
+                              {"release_fraction", o.release_fraction},
                               {"horizon", o.horizon},
                               {"episodes", episodes}};
   if (scored) {

@@ -50,7 +50,9 @@ void UpdateClampTruth(const Simulation& sim, ClampTruth* truth) {
     for (size_t l = 0; l < monitor->links().size(); ++l)
       if (monitor->links()[l].danger) flagged.push_back(names[l].name);
   }
-  truth->Update(sim.step_count(), sim.Contacts(), {}, monitor ? &flagged : nullptr);
+  // A segment pressed past a joint's range bears on its parent through the joint.
+  truth->Update(sim.step_count(), sim.Contacts(), sim.HumanJointLimitSupports(),
+                monitor ? &flagged : nullptr);
 }
 
 SignalProvider TruthSignals() {

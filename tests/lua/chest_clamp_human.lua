@@ -8,34 +8,41 @@
 -- - the inertia-shaping CCIC frees him: it slid along the curved chest and has lost contact
 --   with every segment at the end, and no true clamp is under way;
 -- - the monitor (zones of Fig. 3.38a) flagged every true clamp before it began;
--- - the truth's clamped time equals an independent count from the contact report (the person
---   held rigid is one part: a link pressing his raised arm while his back bears on the wall is
---   a clamp of the trunk).
+-- - the truth's clamped time and its number of episodes equal an independent count from the
+--   contact report with the same hysteresis (the person held rigid is one part: a link pressing
+--   his raised arm while his back bears on the wall is a clamp of the trunk).
 -- An independent count of the clamped steps from the contact report alone: a link presses the
 -- person (normal force >= 1 N, along -n_W) while the person bears on the wall (>= 1 N, along
--- +n_W), the two directions more than 135 deg apart. The person is held rigid (fixed_joints),
--- so any of his geometries counts, the raised arm's too.
-local clamped_steps = {}
+-- +n_W), the two directions more than 135 deg apart. Once clamped, the person stays clamped
+-- while such a pair holds with both forces >= 0.5 N (the release force: release_fraction 0.5
+-- of min_force 1 N), so a press rippling around 1 N is one clamp. The person is held rigid
+-- (fixed_joints), so any of his geometries counts, the raised arm's too.
+local clamped_steps, clamp_count = {}, {}
 local cos_135 = math.cos(3 * math.pi / 4)
 local function count_clamped(sim, i)
-  clamped_steps[i] = 0
+  clamped_steps[i], clamp_count[i] = 0, 0
+  local clamped = false  -- the previous step's verdict
   sim:every(1e-3, function(s)
+    local at_least = clamped and 0.5 or 1.0
     local pushes, walls = {}, {}
     for _, c in ipairs(s:contacts()) do
-      if c.normal_force >= 1 then
+      if c.normal_force >= at_least then
         if c.link:sub(1, 6) == "panda_" and c.part ~= "wall" then pushes[#pushes + 1] = c.n_W end
         if c.part == "wall" and c.link:sub(1, 6) ~= "panda_" then walls[#walls + 1] = c.n_W end
       end
     end
+    local was = clamped
+    clamped = false
     for _, n_push in ipairs(pushes) do
       for _, n_wall in ipairs(walls) do
         -- the link's force on the person is along -n_push, the wall's along +n_wall
         if -(n_push[1] * n_wall[1] + n_push[2] * n_wall[2] + n_push[3] * n_wall[3]) < cos_135 then
-          clamped_steps[i] = clamped_steps[i] + 1
-          return
+          clamped = true
         end
       end
     end
+    if clamped then clamped_steps[i] = clamped_steps[i] + 1 end
+    if clamped and not was then clamp_count[i] = clamp_count[i] + 1 end
   end)
 end
 local run_thesis = dofile(clampsim.resolve("tests/lua/support/run_thesis.lua"))
@@ -61,6 +68,8 @@ end
 for i, law in ipairs{ "ccic", "comparative" } do
   clampsim.expect_near(law .. ": truth's clamped time = the contact report's opposed steps (s)",
                        clamped_s(sims[i + 1]), clamped_steps[i + 1] * 1e-3, 2e-3)
+  clampsim.expect_near(law .. ": truth's clamp episodes = the contact report's clamps",
+                       #sims[i + 1]:clamp_truth(), clamp_count[i + 1], 0)
 end
 
 local function open_clamp(sim)

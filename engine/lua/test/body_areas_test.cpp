@@ -78,11 +78,13 @@ const Row kTableA2[] = {
 // its region's k_eff as tissue stiffness.
 TEST(BodyAreasTest, DatabaseHoldsTableA2) {
   const scene::BodyPartDatabase db = Load(kDatabase);
-  ASSERT_EQ(db.areas().size(), 29u);
+  ASSERT_GE(db.areas().size(), 29u);
   for (size_t i = 0; i < 29; ++i) {
     const Row& row = kTableA2[i];
     const scene::IsoBodyArea& a = db.areas()[i];
     EXPECT_EQ(a.id, row.id) << i;
+    EXPECT_TRUE(a.table_a2) << row.id;
+    EXPECT_TRUE(a.note.empty()) << row.id;
     EXPECT_EQ(a.number, row.number) << row.id;
     EXPECT_EQ(a.region, row.region) << row.id;
     EXPECT_DOUBLE_EQ(a.p_qs, row.p_qs * 1e4) << row.id;  // N/cm^2 -> N/m^2
@@ -92,6 +94,25 @@ TEST(BodyAreasTest, DatabaseHoldsTableA2) {
     EXPECT_FALSE(a.source.empty()) << row.id;
     EXPECT_EQ(&db.area(row.id), &a);
   }
+}
+
+// Tests that the one area beyond Table A.2 is the foot: marked as outside the table, without a
+// number, with a note, and with the limits assumed from the lower legs (F_qs of the region, the
+// calf muscle's p_qs, the lower of the region's two, and 2 p_qs transient).
+TEST(BodyAreasTest, FootIsOutsideTableA2WithAssumedLimits) {
+  const scene::BodyPartDatabase db = Load(kDatabase);
+  ASSERT_EQ(db.areas().size(), 30u);
+  const scene::IsoBodyArea& foot = db.areas()[29];
+  EXPECT_EQ(foot.id, "foot");
+  EXPECT_FALSE(foot.table_a2);
+  EXPECT_EQ(foot.number, 0);
+  EXPECT_EQ(foot.region, "lower_legs");
+  EXPECT_DOUBLE_EQ(foot.p_qs, 210e4);
+  EXPECT_DOUBLE_EQ(foot.p_transient, 2 * 210e4);
+  EXPECT_DOUBLE_EQ(foot.p_qs, std::min(db.area("middle_of_shin").p_qs, db.area("calf_muscle").p_qs));
+  EXPECT_DOUBLE_EQ(foot.k_eff, db.region("lower_legs").k_eff);
+  EXPECT_NE(foot.note.find("not in ISO/TS 15066 Table A.2"), std::string::npos) << foot.note;
+  EXPECT_NE(foot.source.find("assumption"), std::string::npos) << foot.source;
 }
 
 // Tests the items' areas: each shipped item has a default area in its own region, and the
@@ -160,10 +181,38 @@ TEST(BodyAreasTest, BadAreasAreNamed) {
                 .find("item 'm_above_legs': area 'palm_d' is in region 'hands_and_fingers', not the "
                       "item's region 'chest'"),
             std::string::npos);
+  // An area outside Table A.2: no number, and a note saying where its limits come from.
+  EXPECT_NE(error("p_transient = 2 * 210e4, table_a2 = false,",
+                  "p_transient = 2 * 210e4, table_a2 = false, number = 30,")
+                .find("areas[30]: an area not in Table A.2 (table_a2 = false) has no number"),
+            std::string::npos);
+  EXPECT_NE(error("note = \"not in ISO", "nothing = \"not in ISO")
+                .find("unknown field 'nothing'"),
+            std::string::npos);
   EXPECT_NE(error("[\"-z\"] = \"back_of_hand_d\"", "[\"-w\"] = \"back_of_hand_d\"")
                 .find("face_areas: unknown field '-w'"),
             std::string::npos);
   fs::remove_all(dir);
+  // The database itself: an area outside the table needs its note, one in it has none.
+  const scene::BodyPartDatabase db = Load(kDatabase);
+  auto construct = [&db](const scene::IsoBodyArea& a) -> std::string {
+    try {
+      scene::BodyPartDatabase("db", db.regions(), {}, {a});
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  scene::IsoBodyArea foot = db.area("foot");
+  foot.note.clear();
+  EXPECT_NE(construct(foot).find("area 'foot': an area not in Table A.2 (table_a2 = false) needs a note"),
+            std::string::npos)
+      << construct(foot);
+  scene::IsoBodyArea palm = db.area("palm_d");
+  palm.note = "assumed";
+  EXPECT_NE(construct(palm).find("area 'palm_d': a note belongs to an area not in Table A.2"),
+            std::string::npos)
+      << construct(palm);
 }
 
 }  // namespace

@@ -133,6 +133,68 @@ TEST(ClampTruthTest, ForceFloor) {
   EXPECT_TRUE(t.clamped("hand"));
 }
 
+// The wall's force on the hand per step (the link presses with 50 N throughout); no entry: the
+// hand does not touch the wall.
+ClampTruth RunWallForces(const std::vector<double>& wall, ClampTruthOptions o = {}) {
+  ClampTruth t = MakeTruth(o);
+  for (size_t k = 0; k < wall.size(); ++k) {
+    std::vector<contact::PairReport> pairs = {LinkOnPart("link7", "hand", kX, 50)};
+    if (wall[k] > 0) pairs.push_back(PartOnEnv("hand", "wall", -kX, wall[k]));
+    t.Update(static_cast<std::int64_t>(k), pairs, {}, nullptr);
+  }
+  return t;
+}
+
+// Tests the hysteresis: a press whose force oscillates between the release force (0.5 N) and
+// min_force (1 N) after reaching min_force is one episode, still under way; the same signal
+// without hysteresis (release_fraction 1) is one episode per rise above 1 N.
+TEST(ClampTruthTest, ForceOscillatingBetweenThresholdsIsOneEpisode) {
+  // Step 0 below min_force: no clamp yet; step 1 reaches it; then 0.55..1.2 N.
+  const std::vector<double> wall = {0.8, 1.2, 0.6, 0.9, 0.55, 1.1, 0.7, 0.95, 0.6, 1.05};
+  ClampTruth t = RunWallForces(wall);
+  ASSERT_EQ(t.episodes().size(), 1u);
+  EXPECT_EQ(t.episodes()[0].start_step, 1);
+  EXPECT_FALSE(t.episodes()[0].end_step.has_value());
+  EXPECT_DOUBLE_EQ(t.episodes()[0].peak_force, 1.2);
+  EXPECT_TRUE(t.clamped("hand"));
+  EXPECT_DOUBLE_EQ(t.force("hand"), 1.05);
+  ClampTruthOptions none;
+  none.release_fraction = 1;
+  // Above 1 N at steps 1, 5 and 9: three episodes, [1, 2), [5, 6), [9, open).
+  ClampTruth u = RunWallForces(wall, none);
+  ASSERT_EQ(u.episodes().size(), 3u);
+  EXPECT_EQ(*u.episodes()[0].end_step, 2);
+  EXPECT_EQ(u.episodes()[1].start_step, 5);
+  EXPECT_EQ(u.episodes()[2].start_step, 9);
+}
+
+// Tests that a force falling below the release force ends the episode, and that a new one
+// starts only when the force reaches min_force again (not at the release force): two
+// episodes, [1, 3) and [5, open); release_fraction 0.3 (0.3 N) keeps step 2's 0.4 N in.
+TEST(ClampTruthTest, ForceBelowReleaseEndsTheEpisode) {
+  const std::vector<double> wall = {0, 1.5, 0.4, 0.8, 0.9, 1.0, 0.6};
+  ClampTruth t = RunWallForces(wall);
+  ASSERT_EQ(t.episodes().size(), 2u);
+  EXPECT_EQ(t.episodes()[0].start_step, 1);
+  EXPECT_EQ(*t.episodes()[0].end_step, 2);
+  EXPECT_EQ(t.episodes()[1].start_step, 5);
+  EXPECT_FALSE(t.episodes()[1].end_step.has_value());
+  ClampTruthOptions low;
+  low.release_fraction = 0.3;
+  ClampTruth u = RunWallForces(wall, low);
+  ASSERT_EQ(u.episodes().size(), 1u);
+  EXPECT_FALSE(u.episodes()[0].end_step.has_value());
+  // The release force applies to the link's push as much as to the wall's.
+  ClampTruth v = MakeTruth();
+  v.Update(0, {LinkOnPart("link7", "hand", kX, 2), PartOnEnv("hand", "wall", -kX, 2)}, {}, nullptr);
+  v.Update(1, {LinkOnPart("link7", "hand", kX, 0.6), PartOnEnv("hand", "wall", -kX, 2)}, {}, nullptr);
+  EXPECT_TRUE(v.clamped("hand"));
+  v.Update(2, {LinkOnPart("link7", "hand", kX, 0.4), PartOnEnv("hand", "wall", -kX, 2)}, {}, nullptr);
+  EXPECT_FALSE(v.clamped("hand"));
+  ASSERT_EQ(v.episodes().size(), 1u);
+  EXPECT_EQ(*v.episodes()[0].end_step, 2);
+}
+
 // Tests a part squeezed between two robot links (each named as the other's counterpart), and
 // that two patches of one link on opposite faces are not a clamp.
 TEST(ClampTruthTest, BetweenTwoLinks) {
@@ -247,7 +309,13 @@ TEST(ClampTruthTest, BadOptions) {
   bad(3, std::nan(""), 1);
   bad(3, 1, -0.1);
   bad(3, 1, INFINITY);
+  for (const double release : {-0.1, 1.1, std::nan("")}) {
+    ClampTruthOptions o;
+    o.release_fraction = release;
+    EXPECT_THROW(CheckClampTruthOptions(o, "test"), Error) << release;
+  }
   ClampTruthOptions ok;
+  ok.release_fraction = 0;
   ok.angle = kPi;
   ok.min_force = 0;
   ok.horizon = 0;
