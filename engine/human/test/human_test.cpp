@@ -157,6 +157,21 @@ TEST(Human, EveryTableA2AreaIsOnTheBody) {
   }
 }
 
+// Tests that the feet, which Table A.2 does not cover, carry their own area "foot" (not the
+// shin's), in the lower legs' region.
+TEST(Human, FeetHaveTheirOwnArea) {
+  const HumanModel m = Build("male", 50);
+  int feet = 0;
+  for (const Segment& s : m.segments)
+    for (const SegmentGeometry& g : s.geometries)
+      if (g.name == "foot_r" || g.name == "foot_l") {
+        EXPECT_EQ(g.areas, std::vector<std::string>{"foot"}) << g.name;
+        EXPECT_EQ(g.region, "lower_legs") << g.name;
+        ++feet;
+      }
+  EXPECT_EQ(feet, 2);
+}
+
 // Tests that bad options name the field and list the valid values.
 TEST(Human, BadOptionsNameTheFieldAndTheValidValues) {
   auto message = [](HumanOptions o) {

@@ -236,6 +236,51 @@ TEST(IsoTs15066Test, MonitorSplitsByBodyArea) {
   EXPECT_THROW(monitor.Sample("hand", "palm_nd", ContactSample{}, {"panda_link7"}), Error);
 }
 
+// Tests that an area outside Table A.2 (the foot, its limits assumed) is reported under its own
+// name with its note: the JSON carries `body_area_note`, the table marks the area "foot*" and
+// prints the note once below it, and an area of the table has neither.
+TEST(IsoTs15066Test, AreaOutsideTableA2CarriesItsNote) {
+  IsoLimits foot;
+  foot.region = "lower_legs";
+  foot.F_qs = 130;
+  foot.body_area = "foot";
+  foot.area_note = "not in ISO/TS 15066 Table A.2: limits assumed from the lower legs";
+  foot.pressure_limit = 210e4;
+  foot.transient_pressure_limit = 420e4;
+  IsoLimits shin = foot;
+  shin.body_area = "middle_of_shin";
+  shin.area_note.clear();
+  IsoMonitor monitor;
+  monitor.AddBodyPart("foot_r", foot);
+  monitor.AddBodyPart("shank_r", shin);
+  for (int i = 0; i < 20; ++i) {  // two touches of the foot, one of the shin
+    ContactSample s;
+    s.t = i * kDt;
+    s.force = s.normal_force = i == 10 ? 0 : 20;
+    monitor.Sample("foot_r", "foot", s, i == 10 ? std::vector<std::string>{} : std::vector<std::string>{"panda_link7"});
+    monitor.Sample("shank_r", "middle_of_shin", s, {"panda_link7"});
+  }
+  const IsoReport r = monitor.Report(0.02);
+  const nlohmann::ordered_json j = ToJson(r);
+  int notes = 0;
+  for (const auto& c : j["contacts"]) {
+    if (c["body_area"] == "foot") {
+      EXPECT_EQ(c["body_area_note"], foot.area_note);
+      ++notes;
+    } else {
+      EXPECT_FALSE(c.contains("body_area_note")) << c.dump();
+    }
+  }
+  EXPECT_EQ(notes, 2);
+  const std::string table = FormatTable(r);
+  EXPECT_NE(table.find("foot*"), std::string::npos) << table;
+  EXPECT_EQ(table.find("middle_of_shin*"), std::string::npos) << table;
+  const std::string note_line = "  * foot: " + foot.area_note + "\n";
+  const size_t at = table.find(note_line);
+  ASSERT_NE(at, std::string::npos) << table;
+  EXPECT_EQ(table.find(note_line, at + 1), std::string::npos) << "the note once: " << table;
+}
+
 // Tests that the monitor splits a part's samples into episodes at the steps without contact,
 // keeps an episode open at the end as ongoing, and fails the report when one episode fails.
 TEST(IsoTs15066Test, MonitorSplitsEpisodes) {

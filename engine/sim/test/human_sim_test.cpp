@@ -4,9 +4,12 @@
 #include <memory>
 #include <set>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "control/joint_controllers.h"
 #include "robot/robot_description.h"
 #include "sim/simulation.h"
 #include "sim/test/human_test_support.h"
@@ -140,7 +143,8 @@ TEST(HumanSimTest, UnknownNamesListTheValidOnes) {
 
 
 // Tests that a small probe touching each of ISO/TS 15066 Table A.2's 29 body areas on the
-// standing person is reported under that area (the right hand dominant), and the thumbs'.
+// standing person is reported under that area (the right hand dominant), the thumbs' too, and
+// that a probe on a foot is reported on the foot's own area, outside the table.
 TEST(HumanSimTest, ProbeOnEachAreaIsReportedUnderIt) {
   HumanSpec person = Person();
   person.overlap_tolerance = 0.01;  // the probes press into the surface
@@ -222,6 +226,9 @@ TEST(HumanSimTest, ProbeOnEachAreaIsReportedUnderIt) {
   capsule("thumb_r", "back_of_hand_d", 0, -1, -thumb_half / 2);
   capsule("thumb_l", "forefinger_pad_nd", 0, -1, thumb_half / 2);
   capsule("thumb_l", "back_of_hand_nd", 0, 1, -thumb_half / 2);
+  // The feet (Table A.2 has none): their own area, "foot", on the toes' end and the instep.
+  box("foot_r", "foot", {0, 0, 0}, 0, 1);
+  box("foot_l", "foot", {0.8, 0, 0}, 2, 1);
   Simulation sim(Options(0.1));
   AddScene(&sim, person);
   const double r = 0.004;
@@ -249,7 +256,178 @@ TEST(HumanSimTest, ProbeOnEachAreaIsReportedUnderIt) {
     EXPECT_TRUE(found) << "no contact of the probe on " << probes[k].geometry << " ("
                        << probes[k].area << ")";
   }
-  EXPECT_EQ(areas.size(), 29u);
+  EXPECT_EQ(areas.count("foot"), 1u);
+  areas.erase("foot");
+  EXPECT_EQ(areas.size(), 29u);  // every Table A.2 area
+  for (const std::string& id : areas) EXPECT_TRUE(person.areas.at(id).table_a2) << id;
+  EXPECT_FALSE(person.areas.at("foot").table_a2);
+}
+
+// A one-joint robot: a 0.5 kg pad (2 x 4 x 4 cm) on a slider along its base's x; per process.
+std::string PadUrdf() {
+  return test::WriteTempFile("clampsim_pad_" + std::to_string(::getpid()) + ".urdf", R"(<robot name="pad">
+  <link name="base"/>
+  <link name="pad">
+    <inertial><mass value="0.5"/><inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><box size="0.02 0.04 0.04"/></geometry></collision>
+  </link>
+  <joint name="x" type="prismatic"><parent link="base"/><child link="pad"/><axis xyz="1 0 0"/>
+    <limit lower="-1" upper="1" effort="1000" velocity="10"/></joint>
+</robot>)");
+}
+
+// Adds the pad 5 mm off a surface point p_face of outward normal n_out (y_W: the pad's y
+// along the surface), its axis along -n_out, pushed by a force ramped to `push` N over 0.5 s
+// and damped (10 N s/m).
+void AddPadFacing(Simulation* sim, const Eigen::Vector3d& p_face, const Eigen::Vector3d& n_out,
+                  const Eigen::Vector3d& y_W, double push) {
+  robot::RobotOptions rigid;
+  rigid.joints = robot::JointMode::kRigid;
+  rigid.joint_limits = false;
+  Eigen::Matrix3d R;
+  R.col(0) = -n_out;
+  R.col(1) = y_W;
+  R.col(2) = R.col(0).cross(R.col(1));
+  rigid.X_WB.linear() = R;
+  rigid.X_WB.translation() = p_face + n_out * (0.01 + 0.005);  // the pad's face 5 mm off
+  robot::DriveParams drive;
+  drive.joints.assign(1, robot::JointDriveParams{});
+  drive.tau_rate_max = 0;
+  sim->AddRobot(robot::LoadUrdf(PadUrdf()), drive, rigid);
+  sim->SetController(std::make_unique<control::FunctionController>(
+      "push", [push](const control::JointSensors& s) {
+        return Eigen::VectorXd::Constant(1, push * std::min(1.0, s.t / 0.5) - 10.0 * s.qdot(0));
+      }));
+}
+
+// The scene of the joint-limit tests: a person whose right wrist rests flexed at 0.9 rad (its
+// range ends at 1.2 rad), every other joint held, without gravity, and the pad (a rigid
+// one-joint robot) off the back of his right hand, three quarters of the palm's length from the
+// wrist (AddPadFacing).
+struct WristPress {
+  std::unique_ptr<Simulation> sim;
+  Eigen::Vector3d a_W;  // the wrist's flexion axis (the forearm's x, held)
+};
+WristPress PressBackOfHand(double push) {
+  human::HumanOptions o;
+  o.joints["wrist_r_flexion"] = 0.9;
+  o.fixed_joints = {"neck", "shoulder_r", "shoulder_l", "elbow_r", "elbow_l", "wrist_l",
+                    "hip_r", "hip_l", "knee_r", "knee_l"};
+  const HumanSpec person = test::MakePerson(o, Eigen::Isometry3d(Eigen::Translation3d(-1.5, 0, 0)));
+  SimulationOptions options;
+  options.duration = 1.5;
+  options.gravity_W.setZero();
+  WristPress w;
+  w.sim = std::make_unique<Simulation>(options);
+  // The back of the hand (the palm box's -y face on the right hand) at rest, from the model.
+  const std::vector<Eigen::Isometry3d> X_HS = human::RestPoses(person.model);
+  const int i_hand = person.model.FindSegment("hand_r");
+  const int i_forearm = person.model.FindSegment("forearm_r");
+  const human::SegmentGeometry& palm = person.model.segments[i_hand].geometries.front();
+  const Eigen::Isometry3d X_WG = person.X_WH * X_HS[i_hand] * palm.X_SG;
+  const Eigen::Vector3d n_out = X_WG.linear() * -Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d p_face =
+      X_WG * Eigen::Vector3d(0, -palm.shape.size.y() / 2, -palm.shape.size.z() / 4);
+  w.a_W = (person.X_WH * X_HS[i_forearm]).linear().col(0);
+  AddPadFacing(w.sim.get(), p_face, n_out, X_WG.linear().col(0), push);
+  w.sim->AddHuman(person);
+  w.sim->SetConfiguration(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1), false);
+  return w;
+}
+
+// Tests that a link pressing the back of the hand with 30 N drives the wrist past its range (1.2 rad) into
+// its stop, and that the clamp truth reports a clamp of the hand against the wrist's limit,
+// with the stop's force: the stop's torque, 20 x 1.5 N m/rad x (angle - 1.2 rad) (x (1 + 1 s/rad
+// x rate), Hunt-Crossley; bodyparts/human.lua and scene_human.cpp), over the lever of the
+// link's contact point about the flexion axis, directed against the link's push.
+TEST(HumanSimTest, HandPressedPastTheWristsRangeIsClampedAgainstTheJointLimit) {
+  WristPress w = PressBackOfHand(30);
+  Simulation& sim = *w.sim;
+  sim.Run();
+  const double angle = sim.HumanJointAngle("wrist_r_flexion");
+  const double rate = sim.HumanJointRate("wrist_r_flexion");
+  std::printf("wrist %.4f rad, rate %.2g rad/s\n", angle, rate);
+  EXPECT_GT(angle, 1.2);         // past the range
+  EXPECT_LT(angle, 1.2 + 0.1);   // and held by the stop
+  const contact::PairReport* press = nullptr;
+  for (const contact::PairReport& r : sim.Contacts())
+    if (r.link == "pad" && r.part == "hand_r" && (!press || r.normal_force > press->normal_force)) press = &r;
+  ASSERT_NE(press, nullptr);
+  const std::vector<PartSupport> supports = sim.HumanJointLimitSupports();
+  ASSERT_EQ(supports.size(), 1u);
+  const PartSupport& s = supports[0];
+  EXPECT_EQ(s.part, "hand_r");
+  EXPECT_EQ(s.what, "joint_limit:wrist_r");
+  const Eigen::Vector3d r = press->p_WC - sim.HumanSegmentPose("hand_r").translation();
+  const double lever = (r - r.dot(w.a_W) * w.a_W).norm();
+  const double stop = 20 * 1.5 * (angle - 1.2) * (1 + rate);
+  std::printf("press %.2f N at lever %.4f m; stop %.4f N m; support %.2f N\n", press->normal_force,
+              lever, stop, s.force);
+  // (the axis from the rest pose: the compliant base has turned it by micro-radians since)
+  EXPECT_NEAR(s.force * lever, stop, 1e-4 * stop);
+  EXPECT_NEAR(s.d_W.norm(), 1, 1e-12);
+  EXPECT_LT(s.d_W.dot(-press->n_W), std::cos(0.75 * M_PI));  // opposes the link's push
+  const ClampTruth* truth = sim.clamp_truth();
+  ASSERT_NE(truth, nullptr);
+  EXPECT_TRUE(truth->clamped("hand_r"));
+  // The truth's last step saw the state one step before this one.
+  EXPECT_NEAR(truth->force("hand_r"), std::min(s.force, press->normal_force), 1e-3 * s.force);
+  ASSERT_FALSE(truth->episodes().empty());
+  const ClampEpisode& e = truth->episodes().back();
+  EXPECT_EQ(e.part, "hand_r");
+  EXPECT_EQ(e.against, std::set<std::string>{"joint_limit:wrist_r"});
+  EXPECT_EQ(e.links, std::set<std::string>{"pad"});
+  EXPECT_FALSE(e.end_step.has_value());
+}
+
+// Tests that the same press at 3 N turns the wrist by about 0.15 rad, within its range: no
+// support from the joint limit, no clamp.
+TEST(HumanSimTest, HandPressedWithinTheWristsRangeIsNotClamped) {
+  WristPress w = PressBackOfHand(3);
+  Simulation& sim = *w.sim;
+  sim.Run();
+  const double angle = sim.HumanJointAngle("wrist_r_flexion");
+  std::printf("wrist %.4f rad\n", angle);
+  EXPECT_GT(angle, 0.95);  // the press turned it
+  EXPECT_LT(angle, 1.2);   // within the range
+  bool pressed = false;
+  for (const contact::PairReport& r : sim.Contacts()) pressed = pressed || (r.link == "pad" && r.normal_force > 1);
+  EXPECT_TRUE(pressed);
+  EXPECT_TRUE(sim.HumanJointLimitSupports().empty());
+  ASSERT_NE(sim.clamp_truth(), nullptr);
+  EXPECT_TRUE(sim.clamp_truth()->episodes().empty());
+}
+
+// Tests that the pad pressing the toes' end of the right foot is an ISO/TS 15066 contact on the
+// area "foot", of the lower legs, reported with the note that Table A.2 has no foot and its
+// limits are assumed; the terminal table marks it.
+TEST(HumanSimTest, FootContactIsReportedOnItsOwnArea) {
+  human::HumanOptions o;
+  const HumanSpec person = test::MakePerson(o, Eigen::Isometry3d(Eigen::Translation3d(-1.5, 0, 0)));
+  SimulationOptions options;
+  options.duration = 0.3;
+  options.gravity_W.setZero();
+  Simulation sim(options);
+  const int i_shank = person.model.FindSegment("shank_r");
+  const human::SegmentGeometry* foot = nullptr;
+  for (const auto& g : person.model.segments[i_shank].geometries) if (g.name == "foot_r") foot = &g;
+  ASSERT_NE(foot, nullptr);
+  const Eigen::Isometry3d X_WG = person.X_WH * human::RestPoses(person.model)[i_shank] * foot->X_SG;
+  AddPadFacing(&sim, X_WG * Eigen::Vector3d(foot->shape.size.x() / 2, 0, 0), X_WG.linear().col(0),
+               X_WG.linear().col(1), 5);
+  sim.AddHuman(person);
+  sim.SetConfiguration(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1), false);
+  sim.Run();
+  const report::IsoReport r = sim.iso_report();
+  ASSERT_FALSE(r.contacts.empty());
+  for (const report::ContactEpisode& e : r.contacts) {
+    EXPECT_EQ(e.body_part, "foot_r");
+    EXPECT_EQ(e.limits.body_area, "foot");
+    EXPECT_EQ(e.limits.region, "lower_legs");
+    EXPECT_DOUBLE_EQ(e.limits.F_qs, 130);
+    EXPECT_NE(e.limits.area_note.find("not in ISO/TS 15066 Table A.2"), std::string::npos);
+  }
+  EXPECT_NE(report::FormatTable(r).find("foot*"), std::string::npos) << report::FormatTable(r);
 }
 
 }  // namespace
