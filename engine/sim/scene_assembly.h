@@ -118,7 +118,6 @@ class SceneAssembly {
     std::vector<SimTK::MobilizedBody> bodies;  // the human's Simbody bodies
     std::vector<int> body_of;                  // per segment: its entry in `bodies`
     std::vector<Eigen::Isometry3d> X_BS;       // per segment: its frame in that body
-    std::vector<int> owner;                    // per body: the segment that moves it
     std::map<std::string, int> body_of_geometry;  // a segment geometry's body (in `bodies`)
   };
   void SetHumanRestState(SimTK::State* s) const;

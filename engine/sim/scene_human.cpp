@@ -233,7 +233,6 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
   for (size_t i = 0; i < n; ++i)
     for (const human::SegmentGeometry& g : m.segments[i].geometries)
       hb.body_of_geometry[g.name] = hb.body_of[i];
-  hb.owner = owner;
   SimTK::Force::Custom(forces_, new HumanForceElement(matter_, joints));
   human_ = spec;
   human_bodies_ = std::move(hb);
