@@ -28,14 +28,73 @@ int FindRoot(std::vector<int>* parent, int i) {
   return i;
 }
 
-struct CellKey {
-  std::int64_t x, y, z;
-  bool operator==(const CellKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct CellHash {
-  std::size_t operator()(const CellKey& k) const {
-    return static_cast<std::size_t>(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+// The kept samples bucketed in cubic cells of side `radius` (so every kept point within radius
+// of a dart lies in the dart's cell or one of its 26 neighbours): an open-addressing hash of
+// the occupied cells, each the head of a list of its samples' indices. The dart loop probes 27
+// cells per dart, tens of millions of times for a 2 mm table top, so the probe is a multiply
+// and a few compares on one cache line instead of a node-based map's division and pointer
+// chase. Which points are kept does not depend on it.
+class CellGrid {
+ public:
+  static constexpr int kNone = -1;
+
+  CellGrid() { Grow(); }
+
+  // The first sample of cell (x, y, z), or kNone; next(i) follows the list.
+  int Head(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    for (std::size_t i = Slot(x, y, z);; i = (i + 1) & mask_) {
+      const Cell& c = cells_[i];
+      if (c.head == kNone) return kNone;
+      if (c.x == x && c.y == y && c.z == z) return c.head;
+    }
   }
+  int Next(int sample) const { return next_[sample]; }
+
+  // Adds sample index `sample` (the next one: 0, 1, 2, ...) to cell (x, y, z).
+  void Add(std::int64_t x, std::int64_t y, std::int64_t z, int sample) {
+    if (2 * (used_ + 1) > cells_.size()) Grow();
+    Cell& c = Find(x, y, z);
+    if (c.head == kNone) {
+      c.x = x, c.y = y, c.z = z;
+      ++used_;
+    }
+    next_.push_back(c.head);
+    c.head = sample;
+  }
+
+ private:
+  struct Cell {
+    std::int64_t x = 0, y = 0, z = 0;
+    int head = kNone;
+  };
+
+  std::size_t Slot(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    std::uint64_t h = static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ULL;
+    h ^= static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4FULL;
+    h ^= static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ULL;
+    return static_cast<std::size_t>((h ^ (h >> 29)) * 0xBF58476D1CE4E5B9ULL >> shift_);
+  }
+  Cell& Find(std::int64_t x, std::int64_t y, std::int64_t z) {
+    for (std::size_t i = Slot(x, y, z);; i = (i + 1) & mask_) {
+      Cell& c = cells_[i];
+      if (c.head == kNone || (c.x == x && c.y == y && c.z == z)) return c;
+    }
+  }
+  void Grow() {
+    std::vector<Cell> old;
+    old.swap(cells_);
+    cells_.assign(old.empty() ? 1024 : 2 * old.size(), Cell{});
+    mask_ = cells_.size() - 1;
+    shift_ = 64;
+    for (std::size_t n = cells_.size(); n > 1; n >>= 1) --shift_;
+    for (const Cell& c : old)
+      if (c.head != kNone) Find(c.x, c.y, c.z) = c;
+  }
+
+  std::vector<Cell> cells_;  // a power of two, at most half full
+  std::size_t mask_ = 0, used_ = 0;
+  int shift_ = 64;
+  std::vector<int> next_;  // per sample: the next sample of its cell, or kNone
 };
 
 }  // namespace
@@ -177,13 +236,24 @@ std::vector<SurfaceSample> SamplePoissonDisc(const geometry::TriangleMesh& mesh,
   const std::size_t darts =
       static_cast<std::size_t>(std::ceil(30.0 * total_area / (0.9 * radius * radius))) + 64;
   std::mt19937_64 rng(seed);
-  std::unordered_map<CellKey, std::vector<int>, CellHash> grid;
+  CellGrid grid;
   std::vector<SurfaceSample> samples;
   const double r2 = radius * radius;
-  auto cell_of = [&](const Eigen::Vector3d& p) {
-    return CellKey{static_cast<std::int64_t>(std::floor((p.x() - lo.x()) / radius)),
-                   static_cast<std::int64_t>(std::floor((p.y() - lo.y()) / radius)),
-                   static_cast<std::int64_t>(std::floor((p.z() - lo.z()) / radius))};
+  // Whether a kept point lies within radius of p (in cell c): its own cell first, where a
+  // rejecting neighbour is most likely, then the 26 around it.
+  auto near_kept = [&](const Eigen::Vector3d& p, std::int64_t cx, std::int64_t cy,
+                       std::int64_t cz) {
+    auto in_cell = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+      for (int i = grid.Head(x, y, z); i != CellGrid::kNone; i = grid.Next(i))
+        if ((samples[i].p_MS - p).squaredNorm() < r2) return true;
+      return false;
+    };
+    if (in_cell(cx, cy, cz)) return true;
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz)
+          if ((dx || dy || dz) && in_cell(cx + dx, cy + dy, cz + dz)) return true;
+    return false;
   };
   for (std::size_t d = 0; d < darts; ++d) {
     const double pick_shell = Uniform(&rng) * total_area;
@@ -209,25 +279,15 @@ std::vector<SurfaceSample> SamplePoissonDisc(const geometry::TriangleMesh& mesh,
     if (normal.norm() <= 0.0) continue;  // degenerate triangle: no direction to report
     const Eigen::Vector3d p = a + u * ab + v * ac;
 
-    const CellKey c = cell_of(p);
-    bool near = false;
-    for (std::int64_t dx = -1; dx <= 1 && !near; ++dx)
-      for (std::int64_t dy = -1; dy <= 1 && !near; ++dy)
-        for (std::int64_t dz = -1; dz <= 1 && !near; ++dz) {
-          auto it = grid.find(CellKey{c.x + dx, c.y + dy, c.z + dz});
-          if (it == grid.end()) continue;
-          for (int i : it->second)
-            if ((samples[i].p_MS - p).squaredNorm() < r2) {
-              near = true;
-              break;
-            }
-        }
-    if (near) continue;
+    const auto cx = static_cast<std::int64_t>(std::floor((p.x() - lo.x()) / radius));
+    const auto cy = static_cast<std::int64_t>(std::floor((p.y() - lo.y()) / radius));
+    const auto cz = static_cast<std::int64_t>(std::floor((p.z() - lo.z()) / radius));
+    if (near_kept(p, cx, cy, cz)) continue;
     bool hidden = false;
     for (std::size_t o = 0; o < shells.size() && !hidden; ++o)
       if (o != s && data[o].closed) hidden = inside(o, p);
     if (hidden) continue;
-    grid[c].push_back(static_cast<int>(samples.size()));
+    grid.Add(cx, cy, cz, static_cast<int>(samples.size()));
     samples.push_back(SurfaceSample{p, normal.normalized()});
   }
   if (samples.empty()) throw Error(context + ": no surface point survived sampling");

@@ -264,7 +264,7 @@ int main(int argc, char** argv) {
   test->add_option("--set", test_sets, "Script parameter name=value (repeatable)")->take_all();
 
   clampsim::cli::SuiteOptions suite_options;
-  std::string suite_only;
+  std::string suite_only, suite_jobs;
   CLI::App* suite = app.add_subcommand("suite", "Run every thesis script and write REPORT.md");
   suite->add_option("--out", suite_options.out_dir, "Output folder")->capture_default_str();
   suite->add_flag("--quick", suite_options.quick, "Short versions (the spec's quick sets)");
@@ -273,6 +273,9 @@ int main(int argc, char** argv) {
   suite->add_option("--only", suite_only, "Comma-separated script names (e.g. table_2_2,obb_distance)");
   suite->add_option("--scripts", suite_options.scripts_dir, "Scripts folder (default scripts/thesis)");
   suite->add_option("--spec", suite_options.spec, "Report spec (default <scripts>/report_spec.json)");
+  CLI::Option* suite_jobs_option = suite->add_option("--jobs,-j", suite_jobs,
+                    "Scripts run at a time (default: the number of cores, " +
+                        std::to_string(clampsim::cli::DefaultSuiteJobs()) + " here)");
 
   std::string bench_name;
   CLI::App* bench = app.add_subcommand("bench", "List benchmarks, or run one by name");
@@ -359,6 +362,8 @@ int main(int argc, char** argv) {
     if (*suite) {
       suite_options.exe = SelfPath(argv[0]);
       suite_options.only = SplitCommas(suite_only);
+      suite_options.jobs = suite_jobs_option->count() == 0 ? clampsim::cli::DefaultSuiteJobs()
+                                              : clampsim::cli::ParseSuiteJobs(suite_jobs);
       return clampsim::cli::RunSuite(suite_options);
     }
     if (*test) {

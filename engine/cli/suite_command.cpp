@@ -12,8 +12,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -39,6 +41,9 @@ struct ScriptRun {
   bool ok = false;
   std::string message;    // why it failed
   double wall_s = 0;
+  Clock::time_point start;  // when its process was started
+  bool done = false;      // its outcome is known (run, loaded, or not runnable)
+  bool announced = false; // its "..." line is printed
   bool quick = false;     // run in quick mode
   Json results = Json::object();
   std::vector<std::string> plot_errors;
@@ -79,7 +84,9 @@ std::string LastErrorLine(const fs::path& path) {
   return last_error.empty() ? last : last_error;
 }
 
-void RunScript(const SuiteOptions& options, ScriptRun& run) {
+// Starts `clampsim run SCRIPT --out DIR/<name>` for the run (its folder emptied first) and
+// returns the process id; FinishScript reads its outcome once it has exited.
+pid_t StartScript(const SuiteOptions& options, ScriptRun& run) {
   const fs::path dir = fs::path(options.out_dir) / run.name;
   fs::remove_all(dir);  // no stale CSV or PNG from an earlier run
   fs::create_directories(dir);
@@ -101,15 +108,20 @@ void RunScript(const SuiteOptions& options, ScriptRun& run) {
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  const Clock::time_point start = Clock::now();
+  run.start = Clock::now();
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, options.exe.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw Error("suite: cannot start '" + options.exe + "': " + std::strerror(rc));
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
-  run.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return pid;
+}
 
+// The outcome of a run whose process exited with `status` (waitpid's): its wall time, results,
+// and the failure message if any, recorded in DIR/<name>/suite_run.json.
+void FinishScript(const SuiteOptions& options, ScriptRun& run, int status) {
+  run.wall_s = std::chrono::duration<double>(Clock::now() - run.start).count();
+  const fs::path dir = fs::path(options.out_dir) / run.name;
+  const std::string err = (dir / "stderr.txt").string();
   const Json summary = ReadJson(dir / "summary.json");
   if (summary.is_object() && summary.contains("results") && summary["results"].is_object())
     run.results = summary["results"];
@@ -128,6 +140,15 @@ void RunScript(const SuiteOptions& options, ScriptRun& run) {
                       Json{{"ok", run.ok}, {"message", run.message}, {"wall_time_s", run.wall_s},
                            {"quick", options.quick}}.dump(1) + "\n",
                       "suite");
+}
+
+// The wall time of the run's previous outcome in its folder (suite_run.json), or -1.
+double PreviousWallTime(const SuiteOptions& options, const ScriptRun& run) {
+  const Json marker = ReadJson(fs::path(options.out_dir) / run.name / "suite_run.json");
+  if (!marker.is_object() || !marker.contains("wall_time_s") || !marker["wall_time_s"].is_number())
+    return -1;
+  const double t = marker["wall_time_s"].get<double>();
+  return std::isfinite(t) && t >= 0 ? t : -1;
 }
 
 // --report-only: the outcome of an earlier run from its folder.
@@ -442,6 +463,20 @@ void CheckSpec(const Json& spec, const std::string& file) {
 
 }  // namespace
 
+int DefaultSuiteJobs() {
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+int ParseSuiteJobs(const std::string& text) {
+  // Digits only (no sign, blank or fraction), at most 4 of them, and not 0.
+  const bool digits = !text.empty() && text.size() <= 4 &&
+                      text.find_first_not_of("0123456789") == std::string::npos;
+  const int n = digits ? std::stoi(text) : 0;
+  if (n < 1)
+    throw Error("suite --jobs: expected an integer from 1 to 9999 (scripts run at a time), got '" + text + "'");
+  return n;
+}
+
 int RunSuite(const SuiteOptions& options) {
   const std::string scripts_dir = Resolve(options.scripts_dir.empty() ? "scripts/thesis" : options.scripts_dir);
   if (!fs::is_directory(scripts_dir)) throw Error("suite: no scripts folder '" + scripts_dir + "'");
@@ -493,28 +528,84 @@ int RunSuite(const SuiteOptions& options) {
                }), runs.end());
   }
 
+  if (options.jobs < 1) throw Error("suite: --jobs must be >= 1, got " + std::to_string(options.jobs));
   fs::create_directories(options.out_dir);
+  // The order runs start in: the spec's with one job; with more, the longest expected first
+  // (the previous run's wall times, read before any folder is emptied; a run without one
+  // counts as longest, keeping the spec's order among them), so the long ones overlap.
+  std::vector<size_t> order(runs.size());
+  for (size_t i = 0; i < runs.size(); ++i) order[i] = i;
+  if (options.jobs > 1 && !options.report_only) {
+    std::vector<double> expected(runs.size());
+    for (size_t i = 0; i < runs.size(); ++i) {
+      const double t = PreviousWallTime(options, runs[i]);
+      expected[i] = t < 0 ? INFINITY : t;
+    }
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return expected[a] > expected[b]; });
+  }
+
   const Clock::time_point start = Clock::now();
   int failed = 0;
-  for (size_t i = 0; i < runs.size(); ++i) {
-    ScriptRun& run = runs[i];
-    std::printf("clampsim suite: [%zu/%zu] %s ...\n", i + 1, runs.size(), run.name.c_str());
+  // A run's lines: "[i/n] name ..." (as it starts with one job, else when its turn to print
+  // comes) and its outcome, printed in the spec's order whatever order the runs end in.
+  auto announce = [&](size_t i) {
+    if (runs[i].announced) return;
+    runs[i].announced = true;
+    std::printf("clampsim suite: [%zu/%zu] %s ...\n", i + 1, runs.size(), runs[i].name.c_str());
     std::fflush(stdout);
-    if (options.report_only) {
-      LoadRun(options, run);
-      DrawPlots(options, run);
-    } else if (!fs::exists(run.script)) {
-      run.message = "no script " + run.script;
-    } else {
-      RunScript(options, run);
-      DrawPlots(options, run);
+  };
+  size_t printed = 0;  // runs[0, printed) have their lines out
+  auto print_done = [&] {
+    for (; printed < runs.size() && runs[printed].done; ++printed) {
+      const ScriptRun& run = runs[printed];
+      announce(printed);
+      failed += !run.ok || !run.plot_errors.empty();
+      std::printf("clampsim suite: [%zu/%zu] %s %s in %.1f s%s%s\n", printed + 1, runs.size(),
+                  run.name.c_str(), run.ok ? "ok" : "FAILED", run.wall_s, run.ok ? "" : ": ",
+                  run.message.c_str());
+      for (const std::string& e : run.plot_errors) std::printf("  plot failed: %s\n", e.c_str());
+      std::fflush(stdout);
     }
-    const bool bad = !run.ok || !run.plot_errors.empty();
-    failed += bad;
-    std::printf("clampsim suite: [%zu/%zu] %s %s in %.1f s%s%s\n", i + 1, runs.size(), run.name.c_str(),
-                run.ok ? "ok" : "FAILED", run.wall_s, run.ok ? "" : ": ", run.message.c_str());
-    for (const std::string& e : run.plot_errors) std::printf("  plot failed: %s\n", e.c_str());
-    std::fflush(stdout);
+  };
+  std::map<pid_t, size_t> running;  // process id -> index into runs
+  size_t next = 0;                  // into order
+  auto fill_slots = [&] {  // starts runs while slots are free; those that need no process end here
+    while (next < order.size() && running.size() < static_cast<size_t>(options.jobs)) {
+      const size_t i = order[next++];
+      ScriptRun& run = runs[i];
+      if (options.report_only) {
+        LoadRun(options, run);
+        DrawPlots(options, run);
+        run.done = true;
+      } else if (!fs::exists(run.script)) {
+        run.message = "no script " + run.script;
+        run.done = true;
+      } else {
+        if (options.jobs == 1) announce(i);
+        running.emplace(StartScript(options, run), i);
+      }
+    }
+  };
+  while (next < order.size() || !running.empty()) {
+    fill_slots();
+    print_done();
+    if (running.empty()) continue;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw Error(std::string("suite: waiting for the runs: ") + std::strerror(errno));
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;  // not one of the runs
+    ScriptRun& run = runs[it->second];
+    running.erase(it);
+    FinishScript(options, run, status);
+    if (options.jobs > 1) fill_slots();  // before drawing this one's figures: no slot idles
+    DrawPlots(options, run);
+    run.done = true;
+    print_done();
   }
   double total_s = std::chrono::duration<double>(Clock::now() - start).count();
   if (options.report_only) {  // the runs' own times

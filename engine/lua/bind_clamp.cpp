@@ -299,12 +299,18 @@ void SetCacheInfo(lua_State* L, const clamp::ObbTreeCacheInfo& info) {
 }
 
 // Sets `hausdorff`: the FCL-ready alternative, a 1000-face simplification, compared on the
-// same samples (`samples` cover the whole mesh).
+// same samples (`samples`, the tree's or forest's fine samples, cover the whole mesh).
 void SetHausdorff(lua_State* L, const TreeRequest& q,
                   const std::vector<clamp::SurfaceSample>& samples) {
   const geometry::TriangleMesh simple = clamp::SimplifyMesh(q.mesh, 1000);
+  // A mesh within the face budget comes back unchanged; its r_fine sampling with the tree's
+  // seed is then the tree's own samples (in another order), so they are reused rather than
+  // drawn again (tens of millions of darts for the table top).
+  const bool unchanged = simple.vertices == q.mesh.vertices && simple.triangles == q.mesh.triangles;
   const std::vector<clamp::SurfaceSample> simple_points =
-      clamp::SamplePoissonDisc(simple, q.params.r_fine, q.params.seed, q.file + " (simplified)");
+      unchanged ? samples
+                : clamp::SamplePoissonDisc(simple, q.params.r_fine, q.params.seed,
+                                           q.file + " (simplified)");
   const clamp::HausdorffEstimate h = clamp::EstimateHausdorff(q.mesh, samples, simple, simple_points);
   lua_newtable(L);
   lua_pushinteger(L, static_cast<lua_Integer>(simple.triangles.size()));
