@@ -15,6 +15,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 
 namespace clampsim::clamp {
@@ -273,7 +274,9 @@ void WriteFramedFile(const char (&magic)[8], std::uint64_t key, const Writer& bo
   std::error_code ec;
   const std::filesystem::path target(path);
   if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path(), ec);
-  const std::string temp = path + ".tmp";
+  // Unique per process: suite --jobs runs scripts that may build the same tree at once; each
+  // writes its own temporary file and the renames replace the file atomically.
+  const std::string temp = TemporaryPathFor(path);
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     out.write(head.bytes().data(), static_cast<std::streamsize>(head.bytes().size()));

@@ -1,6 +1,7 @@
 #include "cli/suite_command.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -587,25 +588,34 @@ int RunSuite(const SuiteOptions& options) {
       }
     }
   };
-  while (next < order.size() || !running.empty()) {
-    fill_slots();
-    print_done();
-    if (running.empty()) continue;
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw Error(std::string("suite: waiting for the runs: ") + std::strerror(errno));
+  try {
+    while (next < order.size() || !running.empty()) {
+      fill_slots();
+      print_done();
+      if (running.empty()) continue;
+      int status = 0;
+      const pid_t pid = waitpid(-1, &status, 0);
+      if (pid < 0) {
+        if (errno == EINTR) continue;
+        throw Error(std::string("suite: waiting for the runs: ") + std::strerror(errno));
+      }
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;  // not one of the runs
+      ScriptRun& run = runs[it->second];
+      running.erase(it);
+      FinishScript(options, run, status);
+      if (options.jobs > 1) fill_slots();  // before drawing this one's figures: no slot idles
+      DrawPlots(options, run);
+      run.done = true;
+      print_done();
     }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;  // not one of the runs
-    ScriptRun& run = runs[it->second];
-    running.erase(it);
-    FinishScript(options, run, status);
-    if (options.jobs > 1) fill_slots();  // before drawing this one's figures: no slot idles
-    DrawPlots(options, run);
-    run.done = true;
-    print_done();
+  } catch (...) {  // a run could not start or be waited for: stop the others, leave no orphan
+    for (const auto& [pid, i] : running) kill(pid, SIGTERM);
+    for (const auto& [pid, i] : running) {
+      int status = 0;
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    }
+    throw;
   }
   double total_s = std::chrono::duration<double>(Clock::now() - start).count();
   if (options.report_only) {  // the runs' own times

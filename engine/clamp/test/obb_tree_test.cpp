@@ -77,6 +77,28 @@ TEST(ObbTreeTest, PoissonDiscSamplesAreSpacedOnTheSurface) {
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].p_MS, b[i].p_MS);
 }
 
+// Tests that a sampling of thousands of points (the cell grid grows many times) keeps the
+// spacing between every pair, checked by brute force, and leaves no hole: independent random
+// points of the plate's top face each have a sample within 2 r.
+TEST(ObbTreeTest, LargePoissonDiscSamplingIsSpacedAndCovers) {
+  const Eigen::Vector3d half(0.2, 0.15, 0.01);
+  const double r = 0.005;
+  const std::vector<SurfaceSample> a = SamplePoissonDisc(BoxMesh(half), r, 3, "plate");
+  ASSERT_GT(a.size(), 5000u);
+  double closest = INFINITY;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) closest = std::min(closest, (a[i].p_MS - a[j].p_MS).squaredNorm());
+  EXPECT_GE(std::sqrt(closest), r);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(-half.x(), half.x()), uy(-half.y(), half.y());
+  for (int k = 0; k < 500; ++k) {
+    const Eigen::Vector3d p(ux(rng), uy(rng), half.z());
+    double nearest = INFINITY;
+    for (const SurfaceSample& s : a) nearest = std::min(nearest, (s.p_MS - p).norm());
+    EXPECT_LT(nearest, 2 * r) << "hole at " << p.transpose();
+  }
+}
+
 // Tests that samples of one shell inside another closed shell of the same mesh are discarded,
 // as the Panda links' overlapping shells need.
 TEST(ObbTreeTest, SamplesInsideAnotherShellAreDiscarded) {
