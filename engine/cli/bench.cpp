@@ -124,7 +124,7 @@ double RunBareSimbody(double duration, double accuracy, Eigen::VectorXd* q_final
     plant.SetConfiguration(&state, home, Eigen::VectorXd::Zero(n), preload);
   }
 
-  SimTK::RungeKuttaMersonIntegrator integ(system);
+  SimTK::RungeKutta3Integrator integ(system);
   integ.setAccuracy(accuracy);
   integ.setAllowInterpolation(false);
   integ.setMaximumStepSize(1e-3);
@@ -133,7 +133,7 @@ double RunBareSimbody(double duration, double accuracy, Eigen::VectorXd* q_final
   Eigen::VectorXd start_q = home, goal = home, last_tau = Eigen::VectorXd::Zero(n);
   double t_start = 0;
   const int64_t steps = std::llround(duration / 1e-3);
-  SimTK::Matrix M;
+  SimTK::Array_<SimTK::SpatialInertia, SimTK::MobilizedBodyIndex> R;
   for (int64_t k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * 1e-3;
     SimTK::State& s = integ.updAdvancedState();
@@ -151,12 +151,15 @@ double RunBareSimbody(double duration, double accuracy, Eigen::VectorXd* q_final
     double rate = 0;
     const double progress = minjerk(t, &rate);
     const SimTK::Vector g = gravity_at(s);
-    matter.calcM(s, M);
+    // M_ii = H_i^T R_i H_i from the composite-body inertias, as RigidModel::CalcMbarDiagonal.
+    matter.calcCompositeBodyInertias(s, R);
     Eigen::VectorXd tau(n);
     for (int i = 0; i < n; ++i) {
       const SimTK::MobilizedBody& body = matter.getMobilizedBody(SimTK::MobilizedBodyIndex(1 + i));
       const double q = body.getOneQ(s, 0), qd = body.getOneU(s, 0);
-      const double mbar = M(i, i) + drive.joints[i].B / (1 + drive.joints[i].K_T);
+      const SimTK::SpatialVec H = body.getHCol(s, SimTK::MobilizerUIndex(0));
+      const SimTK::SpatialVec h = R[body.getMobilizedBodyIndex()] * H;
+      const double mbar = ~H[0] * h[0] + ~H[1] * h[1] + drive.joints[i].B / (1 + drive.joints[i].K_T);
       const double D = 2 * std::sqrt(K(i) * mbar);
       const double q_d = start_q(i) + progress * (goal(i) - start_q(i));
       const double qd_d = rate * (goal(i) - start_q(i));
@@ -211,7 +214,8 @@ int BenchSim() {
   const double rtf_flexible = Median(flexible), rtf_rigid = Median(rigid), rtf_bare = Median(bare);
   std::printf("benchmark sim: default experiment (%s), %.1f s simulated, 1 kHz control,\n",
               kScript, flex_run.sim_time);
-  std::printf("RungeKuttaMerson, accuracy %g, median of %d interleaved runs\n\n",
+  std::printf("%s, accuracy %g, median of %d interleaved runs\n\n",
+              summary["integrator"]["method"].get<std::string>().c_str(),
               summary["integrator"]["accuracy"].get<double>(), repeats);
   std::printf("%-34s %10s\n", "variant", "RTF");
   std::printf("%-34s %10.2f\n", "clampsim, flexible joints", rtf_flexible);
@@ -411,6 +415,10 @@ int BenchContact() {
       {"contact_se2", "hand pressed into the wall, integrator se2", "scripts/hand_wall_press.lua",
        {{"integrator", "se2"}}, "", "contact.hand.force"},
       HumanHandCase(),
+      {"contact_rkm", "hand pressed into the wall, integrator rkm", "scripts/hand_wall_press.lua",
+       {{"integrator", "rkm"}}, "", "contact.hand.force"},
+      {"abdomen_rkm", "abdominal box pressed into the wall, rkm", "scripts/abdomen_wall_press.lua",
+       {{"integrator", "rkm"}}, "", "contact.abdomen.force"},
   };
   std::vector<CaseResult> results;
   RunCases(cases, tmp, 3, &results);
@@ -421,8 +429,9 @@ int BenchContact() {
     mujoco_run = RunMujocoHandWall(DataPath(kUrdf));
     if (mujoco_run.available) mujoco.push_back(mujoco_run.rtf);
   }
-  std::printf("benchmark contact: flexible Panda, 1 kHz control, RungeKuttaMerson at the scripts'\n");
-  std::printf("accuracy (the se2 case: SemiExplicitEuler2); RTF: median of 3 interleaved runs;\n");
+  std::printf("benchmark contact: flexible Panda, 1 kHz control, the default integrator (RungeKutta3)\n");
+  std::printf("at the scripts' accuracy (the se2 case: SemiExplicitEuler2, the rkm cases:\n");
+  std::printf("RungeKuttaMerson); RTF: median of 3 interleaved runs;\n");
   std::printf("errors against a tight reference of the same scene (RungeKuttaMerson, accuracy 1e-8,\n");
   std::printf("steps <= 10 us): peak and steady (last 0.5 s) contact force, max |q - q_ref| over\n");
   std::printf("the logged steps\n\n");
@@ -438,6 +447,8 @@ int BenchContact() {
   std::printf("contact_slowdown: %.2f\n", Median(results[3].rtf) / Median(results[0].rtf));
   std::printf("se2_speedup_contact: %.2f\n", Median(results[4].rtf) / Median(results[0].rtf));
   std::printf("human_slowdown: %.2f\n", Median(results[0].rtf) / Median(results[5].rtf));
+  std::printf("rk3_speedup_vs_rkm_contact: %.2f\n", Median(results[0].rtf) / Median(results[6].rtf));
+  std::printf("rk3_speedup_vs_rkm_abdomen: %.2f\n", Median(results[1].rtf) / Median(results[7].rtf));
   if (mujoco_run.available) {
     std::printf("rtf_mujoco_contact: %.2f\n", Median(mujoco));
     std::printf("ratio_vs_mujoco_contact: %.3f\n", Median(results[0].rtf) / Median(mujoco));

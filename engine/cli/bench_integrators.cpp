@@ -99,6 +99,8 @@ Outcome RunVariant(const Variant& v, double duration, bool with_wall) {
   std::unique_ptr<SimTK::Integrator> integ;
   if (v.method == "rkm") {
     integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+  } else if (v.method == "rk3") {
+    integ = std::make_unique<SimTK::RungeKutta3Integrator>(system);
   } else if (v.method == "se2") {
     integ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
   } else {
@@ -189,7 +191,8 @@ Errors Compare(const Outcome& o, const Outcome& ref, double duration) {
 int RunIntegratorBenchmark() {
   const double duration = 3.0;
   const std::vector<Variant> variants = {
-      {"rkm 1e-3 (the default)", "rkm", 1e-3, 1e-3, false, 1},
+      {"rk3 1e-3 (the default)", "rk3", 1e-3, 1e-3, false, 1},
+      {"rkm 1e-3 (the default before)", "rkm", 1e-3, 1e-3, false, 1},
       {"rkm 1e-3, step size carried", "rkm", 1e-3, 1e-3, true, 1},
       {"rkm 1e-2, step size carried", "rkm", 1e-2, 1e-3, true, 1},
       {"se2 1e-3", "se2", 1e-3, 1e-3, false, 1},
@@ -242,14 +245,19 @@ int RunIntegratorBenchmark() {
                 errors_free[i].dq);
   }
   // Indices into `variants` of the headline figures.
-  const size_t rkm = 0, rkm_carried = 1, se2 = 3;
-  std::printf("\nrtf_contact_rkm: %.2f\n", rtf[rkm]);
+  const size_t rk3 = 0, rkm = 1, rkm_carried = 2, se2 = 4;
+  std::printf("\nrtf_contact_rk3: %.2f\n", rtf[rk3]);
+  std::printf("rtf_contact_rkm: %.2f\n", rtf[rkm]);
   std::printf("rtf_contact_se2: %.2f\n", rtf[se2]);
   std::printf("se2_speedup_contact: %.2f\n", rtf[rkm] > 0 ? rtf[se2] / rtf[rkm] : 0.0);
   std::printf("se2_peak_err_pct: %.3f\n", errors[se2].peak_pct);
   std::printf("se2_steady_err_pct: %.3f\n", errors[se2].steady_pct);
+  std::printf("rk3_peak_err_pct: %.3f\n", errors[rk3].peak_pct);
+  std::printf("rk3_steady_err_pct: %.3f\n", errors[rk3].steady_pct);
+  std::printf("rtf_free_rk3: %.2f\n", rtf_free[rk3]);
   std::printf("rtf_free_rkm: %.2f\n", rtf_free[rkm]);
   std::printf("rtf_free_se2: %.2f\n", rtf_free[se2]);
+  std::printf("q_err_free_rk3_rad: %.3g\n", errors_free[rk3].dq);
   std::printf("q_err_free_rkm_rad: %.3g\n", errors_free[rkm].dq);
   std::printf("q_err_free_se2_rad: %.3g\n", errors_free[se2].dq);
   std::printf("carried_steps_ratio: %.4f\n",

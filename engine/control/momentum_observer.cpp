@@ -15,9 +15,10 @@ Eigen::VectorXd CalcCoriolisTransposeTerm(const robot::RigidModel& model, const 
   if (speed == 0) return Eigen::VectorXd::Zero(q.size());
   // A step of 1e-6 rad along qdot: the central difference's error is O(h^2) with M smooth.
   const double h = 1e-6 / speed;
-  const Eigen::MatrixXd M_plus = model.CalcMassMatrix(q + h * qdot);
-  const Eigen::MatrixXd M_minus = model.CalcMassMatrix(q - h * qdot);
-  const Eigen::VectorXd Mdot_qdot = (M_plus - M_minus) * qdot / (2 * h);
+  // M(q +- h qdot) qdot by Simbody's O(n) operator: M itself is never needed.
+  const Eigen::VectorXd Mdot_qdot = (model.MultiplyByMassMatrix(q + h * qdot, qdot) -
+                                     model.MultiplyByMassMatrix(q - h * qdot, qdot)) /
+                                    (2 * h);
   return Mdot_qdot - model.CalcCoriolisTorques(q, qdot);
 }
 
@@ -38,7 +39,7 @@ const Eigen::VectorXd& MomentumObserver::Update(const JointSensors& s,
     throw Error("momentum observer: " + std::to_string(gain_.size()) + " gains for " +
                 std::to_string(s.q.size()) + " joints");
   // (q, qdot, tau_J) => p, u = tau_J + C^T qdot - g
-  const Eigen::VectorXd p = model.CalcMassMatrix(s.q) * s.qdot;
+  const Eigen::VectorXd p = model.MultiplyByMassMatrix(s.q, s.qdot);
   const Eigen::VectorXd u =
       s.tau_J + CalcCoriolisTransposeTerm(model, s.q, s.qdot) - model.CalcGravityTorques(s.q);
   if (!started_) {

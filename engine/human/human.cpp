@@ -339,12 +339,12 @@ HumanModel BuildHuman(const Anthropometry& t, const HumanOptions& o) {
   R_gimbal << 0, 1, 0, 1, 0, 0, 0, 0, -1;
   R_elbow << 1, 0, 0, 0, 0, -1, 0, 1, 0;  // pin axis -y: flexion brings the forearm forward
   R_knee << 0, 1, 0, 0, 0, 1, 1, 0, 0;    // pin axis +y: flexion takes the shank backward
-  auto segment = [](const std::string& name, int parent, const std::string& joint, JointType type,
-                    const Eigen::Matrix3d& R_HF, const Eigen::Vector3d& p_PJ) {
+  auto segment = [](const std::string& name, int parent, const std::string& joint_name,
+                    JointType type, const Eigen::Matrix3d& R_HF, const Eigen::Vector3d& p_PJ) {
     Segment s;
     s.name = name;
     s.parent = parent;
-    s.joint = joint;
+    s.joint = joint_name;
     s.joint_type = type;
     s.R_HF = R_HF;
     s.p_PJ = p_PJ;
@@ -357,10 +357,10 @@ HumanModel BuildHuman(const Anthropometry& t, const HumanOptions& o) {
     s->inertia_S = LimbInertia(s->mass, F(key).gyration * length, r);
   };
   // Shoulder and hip: flexion forward, abduction away from the body, rotation inward.
-  auto ball = [&](const std::string& joint, const std::string& kind, double side) {
-    return std::vector<Coordinate>{coordinate(joint + "_flexion", kind, "flexion", -1),
-                                   coordinate(joint + "_abduction", kind, "abduction", side),
-                                   coordinate(joint + "_rotation", kind, "rotation", side)};
+  auto ball = [&](const std::string& joint_name, const std::string& kind, double side) {
+    return std::vector<Coordinate>{coordinate(joint_name + "_flexion", kind, "flexion", -1),
+                                   coordinate(joint_name + "_abduction", kind, "abduction", side),
+                                   coordinate(joint_name + "_rotation", kind, "rotation", side)};
   };
 
   // --- Trunk (the base): pelvis, abdomen and thorax on one body (no lumbar joint) ---

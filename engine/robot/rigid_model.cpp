@@ -122,6 +122,21 @@ Eigen::MatrixXd RigidModel::CalcMassMatrix(const Eigen::VectorXd& q) const {
   return out;
 }
 
+Eigen::VectorXd RigidModel::MultiplyByMassMatrix(const Eigen::VectorXd& q,
+                                                 const Eigen::VectorXd& v) const {
+  impl_->SetQ(q);
+  const int n = num_dofs();
+  if (v.size() != n)
+    throw Error("robot '" + impl_->robot.name + "': M v needs " + std::to_string(n) +
+                " values, got " + std::to_string(v.size()));
+  SimTK::Vector v_s(n), Mv;
+  for (int i = 0; i < n; ++i) v_s[i] = v(i);
+  impl_->matter.multiplyByM(impl_->state, v_s, Mv);
+  Eigen::VectorXd out(n);
+  for (int i = 0; i < n; ++i) out(i) = Mv[i];
+  return out;
+}
+
 Eigen::VectorXd RigidModel::CalcGravityTorques(const Eigen::VectorXd& q) const {
   impl_->SetQ(q);
   const int n = num_dofs();

@@ -38,6 +38,8 @@ class RigidModel {
                        std::vector<Eigen::Isometry3d>* X_WL,
                        std::vector<Eigen::Matrix<double, 6, 1>>* V_WL) const;
   Eigen::MatrixXd CalcMassMatrix(const Eigen::VectorXd& q) const;            // M(q)
+  // M(q) v in O(n), without forming M (Simbody's multiplyByM).
+  Eigen::VectorXd MultiplyByMassMatrix(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const;
   Eigen::VectorXd CalcGravityTorques(const Eigen::VectorXd& q) const;        // g(q)
   Eigen::VectorXd CalcCoriolisTorques(const Eigen::VectorXd& q,
                                       const Eigen::VectorXd& qdot) const;    // C(q, qdot) qdot

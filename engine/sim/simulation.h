@@ -33,7 +33,7 @@ struct SimulationOptions {
   std::string out_dir;       // empty: no files are written
   // rkm (RungeKuttaMerson), rk3, rkf (RungeKuttaFeldberg), se2 (SemiExplicitEuler2), all under
   // error control; fixed (SemiExplicitEuler, `substeps` equal steps per control period).
-  std::string integrator = "rkm";
+  std::string integrator = "rk3";
   double substeps = 1;       // fixed only: steps per control period, an integer >= 1
   double accuracy = 1e-3;    // integrator relative accuracy (not used by fixed)
   double max_step = 0;       // largest integrator step, s (0: the control period)

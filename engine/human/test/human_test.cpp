@@ -114,10 +114,13 @@ TEST(Human, GeneratedMeshesAreClosedOutward) {
   EXPECT_NEAR(c.volume, 4.0 / 3 * kPi * 0.1 * 0.07 * 0.12, 0.01 * c.volume);
   const geometry::MeshCheck t = geometry::CheckMesh(MakeRoundedEllipticCylinder(0.12, 0.18, 0.3, 0.03));
   EXPECT_TRUE(t.outward()) << geometry::Describe(t);
-  for (const Segment& s : Build("female", 5).segments)
-    for (const SegmentGeometry& g : s.geometries)
-      if (g.shape.type == contact::ShapeType::kMesh)
+  for (const Segment& s : Build("female", 5).segments) {
+    for (const SegmentGeometry& g : s.geometries) {
+      if (g.shape.type == contact::ShapeType::kMesh) {
         EXPECT_TRUE(geometry::CheckMesh(g.mesh).outward()) << g.name;
+      }
+    }
+  }
 }
 
 // Tests that the standing person's soles and the seated person's thighs are where the

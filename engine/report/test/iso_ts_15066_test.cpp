@@ -165,7 +165,9 @@ TEST(IsoTs15066Test, EdgeFailsOnPressureWhereForcePasses) {
   e = EvaluateEpisode("hand", Palm(), PressOn(100, 0.5e-4), {}, 2.0, false);
   EXPECT_EQ(e.pressure, Verdict::kPass);
   EXPECT_TRUE(e.pass);
-  const nlohmann::ordered_json j = ToJson(IsoReport{{e}});
+  IsoReport report;
+  report.contacts = {e};
+  const nlohmann::ordered_json j = ToJson(report);
   EXPECT_EQ(j["contacts"][0]["body_area"], "palm_d");
   EXPECT_EQ(j["contacts"][0]["force_verdict"], "pass");
   EXPECT_DOUBLE_EQ(j["contacts"][0]["pressure"]["quasi_static"]["limit_Pa"].get<double>(), 260e4);

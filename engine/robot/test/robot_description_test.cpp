@@ -216,7 +216,7 @@ TEST(RobotDescriptionTest, BadPrimitivesAreNamed) {
   EXPECT_EQ(CollisionPrimitivesPath("/a/b/link.stl"), "/a/b/link.primitives");
 }
 
-// Tests M-bar = M + (I + K_T)^-1 B (2.14), its O(n) diagonal, and Lambda = (J Mbar^-1 J^T)^-1 (2.68) on the Panda.
+// Tests M-bar = M + (I + K_T)^-1 B (2.14), its O(n) diagonal, M v in O(n), and Lambda = (J Mbar^-1 J^T)^-1 (2.68) on the Panda.
 TEST(RobotDescriptionTest, MbarAndLambdaFollowTheirDefinitions) {
   const RobotDescription panda =
       LoadUrdf(std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/panda.urdf");
@@ -241,7 +241,13 @@ TEST(RobotDescriptionTest, MbarAndLambdaFollowTheirDefinitions) {
     const Eigen::VectorXd q_r = 2.5 * Eigen::VectorXd::Random(7);
     const Eigen::VectorXd d = model.CalcMbarDiagonal(q_r), full = model.CalcMbar(q_r).diagonal();
     for (int i = 0; i < 7; ++i) EXPECT_NEAR(d(i), full(i), 1e-12 * full.maxCoeff()) << trial;
+    // M v in O(n) against the matrix times v.
+    const Eigen::VectorXd v = Eigen::VectorXd::Random(7);
+    const Eigen::VectorXd Mv = model.MultiplyByMassMatrix(q_r, v);
+    const Eigen::VectorXd Mv_full = model.CalcMassMatrix(q_r) * v;
+    EXPECT_LT((Mv - Mv_full).norm(), 1e-12 * Mv_full.norm()) << trial;
   }
+  EXPECT_THROW(model.MultiplyByMassMatrix(q, Eigen::VectorXd::Zero(6)), Error);
   const int flange = panda.FindLink("panda_link8");
   const Eigen::MatrixXd J = model.CalcJacobian(flange, Eigen::Vector3d::Zero(), q);
   const Eigen::MatrixXd Lambda = model.CalcLambda(flange, Eigen::Vector3d::Zero(), q);

@@ -181,9 +181,13 @@ TEST(ClampMonitorTest, FclMeshBaselineOption) {
         EXPECT_FALSE(s.danger) << panda.links[l].name << ", configuration " << c;
       }
       flagged += s.danger;
-      if (s.danger) EXPECT_EQ(s.limits.f_max, 65);
+      if (s.danger) {
+        EXPECT_EQ(s.limits.f_max, 65);
+      }
     }
-    if (c == 0) EXPECT_EQ(monitor.f_max(), 65);
+    if (c == 0) {
+      EXPECT_EQ(monitor.f_max(), 65);
+    }
     EXPECT_EQ(monitor.counts().total(), 0);
   }
   EXPECT_GT(must, 10);
