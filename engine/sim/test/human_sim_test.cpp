@@ -265,15 +265,8 @@ TEST(HumanSimTest, ProbeOnEachAreaIsReportedUnderIt) {
 
 // A one-joint robot: a 0.5 kg pad (2 x 4 x 4 cm) on a slider along its base's x; per process.
 std::string PadUrdf() {
-  return test::WriteTempFile("clampsim_pad_" + std::to_string(::getpid()) + ".urdf", R"(<robot name="pad">
-  <link name="base"/>
-  <link name="pad">
-    <inertial><mass value="0.5"/><inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><geometry><box size="0.02 0.04 0.04"/></geometry></collision>
-  </link>
-  <joint name="x" type="prismatic"><parent link="base"/><child link="pad"/><axis xyz="1 0 0"/>
-    <limit lower="-1" upper="1" effort="1000" velocity="10"/></joint>
-</robot>)");
+  return test::SliderUrdf("clampsim_pad_" + std::to_string(::getpid()) + ".urdf", "pad", "pad", 0.5,
+                          1e-4, "<box size=\"0.02 0.04 0.04\"/>", "1 0 0", 1000);
 }
 
 // Adds the pad 5 mm off a surface point p_face of outward normal n_out (y_W: the pad's y

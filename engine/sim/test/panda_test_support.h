@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <Eigen/Core>
@@ -26,18 +27,29 @@ inline std::string WriteTempFile(const std::string& name, const std::string& tex
   return path.string();
 }
 
-// A one-joint robot: a 2 kg pusher plate (10 x 10 x 2 cm) on a slider along world x; the file
-// is per process, so that tests running in parallel never read one half-written.
+// A one-joint robot: one link of `mass` kg (inertia diagonal `inertia` kg m^2) with the
+// collision geometry `geometry` (URDF XML) on a prismatic joint along `axis` from a fixed base,
+// written to the temporary file `file` (make it per process, so that tests running in parallel
+// never read one half-written).
+inline std::string SliderUrdf(const std::string& file, const std::string& robot,
+                              const std::string& link, double mass, double inertia,
+                              const std::string& geometry, const std::string& axis, double effort) {
+  std::ostringstream urdf;
+  urdf << "<robot name=\"" << robot << "\">\n  <link name=\"base\"/>\n  <link name=\"" << link
+       << "\">\n    <inertial><mass value=\"" << mass << "\"/><inertia ixx=\"" << inertia
+       << "\" iyy=\"" << inertia << "\" izz=\"" << inertia
+       << "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>\n    <collision><geometry>" << geometry
+       << "</geometry></collision>\n  </link>\n  <joint name=\"x\" type=\"prismatic\"><parent "
+          "link=\"base\"/><child link=\""
+       << link << "\"/><axis xyz=\"" << axis << "\"/>\n    <limit lower=\"-1\" upper=\"1\" effort=\""
+       << effort << "\" velocity=\"10\"/></joint>\n</robot>\n";
+  return WriteTempFile(file, urdf.str());
+}
+
+// A 2 kg pusher plate (10 x 10 x 2 cm) on a slider along world x.
 inline std::string PusherUrdf() {
-  return WriteTempFile("clampsim_pusher_" + std::to_string(::getpid()) + ".urdf", R"(<robot name="pusher">
-  <link name="base"/>
-  <link name="plate">
-    <inertial><mass value="2"/><inertia ixx="1e-2" iyy="1e-2" izz="1e-2" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><geometry><box size="0.02 0.1 0.1"/></geometry></collision>
-  </link>
-  <joint name="x" type="prismatic"><parent link="base"/><child link="plate"/><axis xyz="1 0 0"/>
-    <limit lower="-1" upper="1" effort="1000" velocity="10"/></joint>
-</robot>)");
+  return SliderUrdf("clampsim_pusher_" + std::to_string(::getpid()) + ".urdf", "pusher", "plate",
+                    2, 1e-2, "<box size=\"0.02 0.1 0.1\"/>", "1 0 0", 1000);
 }
 
 // Adds the pusher as a rigid robot without joint limits, torque rate limit or controller.
