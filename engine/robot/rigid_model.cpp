@@ -1,5 +1,7 @@
 #include "robot/rigid_model.h"
 
+#include <vector>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
@@ -7,6 +9,18 @@
 #include "robot/simbody_builder.h"
 
 namespace clampsim::robot {
+namespace {
+
+// True when body a lies on the path from body b to ground (a != b).
+bool IsAncestor(const SimTK::SimbodyMatterSubsystem& matter, SimTK::MobilizedBodyIndex a,
+                SimTK::MobilizedBodyIndex b) {
+  for (SimTK::MobilizedBodyIndex k = b; k != SimTK::GroundIndex;
+       k = matter.getMobilizedBody(k).getParentMobilizedBody().getMobilizedBodyIndex())
+    if (k == a && k != b) return true;
+  return false;
+}
+
+}  // namespace
 
 struct RigidModel::Impl {
   RobotDescription robot;
@@ -113,13 +127,33 @@ void RigidModel::CalcLinkMotions(const Eigen::VectorXd& q, const Eigen::VectorXd
 
 Eigen::MatrixXd RigidModel::CalcMassMatrix(const Eigen::VectorXd& q) const {
   impl_->SetQ(q);
-  SimTK::Matrix M;
-  impl_->matter.calcM(impl_->state, M);
+  // The composite-rigid-body algorithm on Simbody's composite inertias (O(n^2), where calcM
+  // takes n passes of multiplyByM): the momentum of joint j's composite per unit u_j,
+  // R_j H_j about j's body origin, shifted to i's body origin and projected on H_i, for i on
+  // the path from j to ground; M_ij = 0 for joints on separate branches.
+  SimTK::Array_<SimTK::SpatialInertia, SimTK::MobilizedBodyIndex> R;
+  impl_->matter.calcCompositeBodyInertias(impl_->state, R);
   const int n = num_dofs();
-  Eigen::MatrixXd out(n, n);
-  for (int r = 0; r < n; ++r)
-    for (int c = 0; c < n; ++c) out(r, c) = M(r, c);
-  return out;
+  std::vector<SimTK::SpatialVec> H(n);
+  std::vector<SimTK::Vec3> p_G(n);
+  std::vector<SimTK::MobilizedBodyIndex> index(n);
+  for (int i = 0; i < n; ++i) {
+    const SimTK::MobilizedBody& body = impl_->tree.joint_bodies[i];
+    H[i] = body.getHCol(impl_->state, SimTK::MobilizerUIndex(0));
+    p_G[i] = body.getBodyOriginLocation(impl_->state);
+    index[i] = body.getMobilizedBodyIndex();
+  }
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+  for (int j = 0; j < n; ++j) {
+    const SimTK::SpatialVec h = R[index[j]] * H[j];  // [angular about p_j; linear]
+    M(j, j) = ~H[j][0] * h[0] + ~H[j][1] * h[1];
+    for (int i = 0; i < n; ++i) {
+      if (i == j || !IsAncestor(impl_->matter, index[i], index[j])) continue;
+      const SimTK::Vec3 angular_i = h[0] + (p_G[j] - p_G[i]) % h[1];
+      M(i, j) = M(j, i) = ~H[i][0] * angular_i + ~H[i][1] * h[1];
+    }
+  }
+  return M;
 }
 
 Eigen::VectorXd RigidModel::MultiplyByMassMatrix(const Eigen::VectorXd& q,

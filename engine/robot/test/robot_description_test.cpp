@@ -79,6 +79,24 @@ TEST(RobotDescriptionTest, TreeOrderAndFixedFrames) {
 
 // Tests gravity on the tree against hand statics: the lift carries every mass, the shoulder
 // the arm's and the tool's moments, the horizontal wheel axle nothing.
+// The composite-rigid-body mass matrix on a branched tree with a prismatic and a fixed joint:
+// each column against Simbody's own M e_k (multiplyByM), and zero between the two branches.
+TEST(RobotDescriptionTest, MassMatrixOfABranchedTreeMatchesSimbodysOperator) {
+  const RobotDescription lift = LoadUrdf(WriteUrdf("lift.urdf", LiftUrdf()));
+  const RigidModel model(lift, NoDrive(3));
+  std::srand(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q = Eigen::VectorXd::Random(3);
+    const Eigen::MatrixXd M = model.CalcMassMatrix(q);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::VectorXd column = model.MultiplyByMassMatrix(q, Eigen::VectorXd::Unit(3, k));
+      EXPECT_LT((M.col(k) - column).norm(), 1e-12 * (1 + column.norm())) << trial << " " << k;
+    }
+    EXPECT_EQ(M(1, 2), 0.0);  // the arm (shoulder) and the wheel sit on separate branches
+    EXPECT_EQ(M(2, 1), 0.0);
+  }
+}
+
 TEST(RobotDescriptionTest, GravityMatchesStatics) {
   const RobotDescription lift = LoadUrdf(WriteUrdf("lift.urdf", LiftUrdf()));
   const RigidModel model(lift, NoDrive(3));
