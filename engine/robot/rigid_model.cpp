@@ -32,6 +32,27 @@ struct RigidModel::Impl {
   internal::LinkTree tree;
   mutable SimTK::State state;
 
+  // Per joint i, at the realized q: its hinge column H_i (the spatial velocity of its body B_i
+  // per unit u_i, in G, about B_i's origin p_i), the momentum h_i = R_i H_i of B_i and
+  // everything outboard of it (Simbody's composite-body inertia R_i, about p_i), p_i and B_i.
+  struct Composites {
+    std::vector<SimTK::SpatialVec> H, h;
+    std::vector<SimTK::Vec3> p_G;
+    std::vector<SimTK::MobilizedBodyIndex> index;
+  };
+  Composites CalcComposites() const {
+    SimTK::Array_<SimTK::SpatialInertia, SimTK::MobilizedBodyIndex> R;
+    matter.calcCompositeBodyInertias(state, R);
+    Composites c;
+    for (const SimTK::MobilizedBody& body : tree.joint_bodies) {
+      c.H.push_back(body.getHCol(state, SimTK::MobilizerUIndex(0)));
+      c.h.push_back(R[body.getMobilizedBodyIndex()] * c.H.back());
+      c.p_G.push_back(body.getBodyOriginLocation(state));
+      c.index.push_back(body.getMobilizedBodyIndex());
+    }
+    return c;
+  }
+
   void SetQ(const Eigen::VectorXd& q) const {
     if (q.size() != static_cast<int>(tree.joint_bodies.size())) {
       throw Error("robot '" + robot.name + "': expected " +
@@ -131,26 +152,16 @@ Eigen::MatrixXd RigidModel::CalcMassMatrix(const Eigen::VectorXd& q) const {
   // takes n passes of multiplyByM): the momentum of joint j's composite per unit u_j,
   // R_j H_j about j's body origin, shifted to i's body origin and projected on H_i, for i on
   // the path from j to ground; M_ij = 0 for joints on separate branches.
-  SimTK::Array_<SimTK::SpatialInertia, SimTK::MobilizedBodyIndex> R;
-  impl_->matter.calcCompositeBodyInertias(impl_->state, R);
+  const Impl::Composites c = impl_->CalcComposites();
   const int n = num_dofs();
-  std::vector<SimTK::SpatialVec> H(n);
-  std::vector<SimTK::Vec3> p_G(n);
-  std::vector<SimTK::MobilizedBodyIndex> index(n);
-  for (int i = 0; i < n; ++i) {
-    const SimTK::MobilizedBody& body = impl_->tree.joint_bodies[i];
-    H[i] = body.getHCol(impl_->state, SimTK::MobilizerUIndex(0));
-    p_G[i] = body.getBodyOriginLocation(impl_->state);
-    index[i] = body.getMobilizedBodyIndex();
-  }
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
   for (int j = 0; j < n; ++j) {
-    const SimTK::SpatialVec h = R[index[j]] * H[j];  // [angular about p_j; linear]
-    M(j, j) = ~H[j][0] * h[0] + ~H[j][1] * h[1];
+    const SimTK::SpatialVec& h = c.h[j];  // [angular about p_j; linear]
+    M(j, j) = ~c.H[j][0] * h[0] + ~c.H[j][1] * h[1];
     for (int i = 0; i < n; ++i) {
-      if (i == j || !IsAncestor(impl_->matter, index[i], index[j])) continue;
-      const SimTK::Vec3 angular_i = h[0] + (p_G[j] - p_G[i]) % h[1];
-      M(i, j) = M(j, i) = ~H[i][0] * angular_i + ~H[i][1] * h[1];
+      if (i == j || !IsAncestor(impl_->matter, c.index[i], c.index[j])) continue;
+      const SimTK::Vec3 angular_i = h[0] + (c.p_G[j] - c.p_G[i]) % h[1];
+      M(i, j) = M(j, i) = ~c.H[i][0] * angular_i + ~c.H[i][1] * h[1];
     }
   }
   return M;
@@ -207,19 +218,11 @@ Eigen::MatrixXd RigidModel::CalcMbar(const Eigen::VectorXd& q) const {
 
 Eigen::VectorXd RigidModel::CalcMbarDiagonal(const Eigen::VectorXd& q) const {
   impl_->SetQ(q);
-  // M_ii = H_i^T R_B H_i: joint i's hinge column (the spatial velocity of its body B per unit
-  // u_i, in G, about B's origin) through the composite inertia of B and everything outboard
-  // of it, about the same point.
-  SimTK::Array_<SimTK::SpatialInertia, SimTK::MobilizedBodyIndex> R;
-  impl_->matter.calcCompositeBodyInertias(impl_->state, R);
+  // M_ii = H_i^T R_i H_i, the diagonal of CalcMassMatrix without its O(n^2) part.
+  const Impl::Composites c = impl_->CalcComposites();
   const int n = num_dofs();
   Eigen::VectorXd d(n);
-  for (int i = 0; i < n; ++i) {
-    const SimTK::MobilizedBody& body = impl_->tree.joint_bodies[i];
-    const SimTK::SpatialVec H = body.getHCol(impl_->state, SimTK::MobilizerUIndex(0));
-    const SimTK::SpatialVec h = R[body.getMobilizedBodyIndex()] * H;
-    d(i) = ~H[0] * h[0] + ~H[1] * h[1] + impl_->armature(i);
-  }
+  for (int i = 0; i < n; ++i) d(i) = ~c.H[i][0] * c.h[i][0] + ~c.H[i][1] * c.h[i][1] + impl_->armature(i);
   return d;
 }
 
