@@ -9,6 +9,7 @@
 
 #include <ode/ode.h>
 
+#include "clamp/obb_distance.h"
 #include "common/error.h"
 #include "contact/shape_mesh.h"
 #include "geometry/mesh.h"
@@ -84,6 +85,78 @@ double BoundingRadius(const Shape& shape, const geometry::TriangleMesh* mesh) {
   return 0;
 }
 
+// A box in the geom's frame that holds the shape (planes have none): half extents `half` about
+// `centre`. Grown by a micrometre so that round-off in ODE's colliders can never put a point of
+// the shape outside it.
+struct LocalBox {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+  bool bounded = false;
+  // Spheres, capsules and cylinders also lie within `radius` of the segment from -axis_half to
+  // +axis_half along the frame's z (a cylinder in the capsule of its own radius and length).
+  bool round = false;
+  double axis_half = 0, radius = 0;
+};
+LocalBox ShapeBox(const Shape& shape, const geometry::TriangleMesh* mesh) {
+  constexpr double kGrow = 1e-6;
+  const Eigen::Vector3d& s = shape.size;
+  LocalBox b;
+  b.bounded = true;
+  switch (shape.type) {
+    case ShapeType::kBox: b.half = s / 2; break;
+    case ShapeType::kSphere:
+      b.half.setConstant(s.x());
+      b.round = true;
+      b.radius = s.x() + kGrow;
+      break;
+    case ShapeType::kCapsule:
+    case ShapeType::kCylinder:
+      b.half << s.x(), s.x(), s.y() / 2 + (shape.type == ShapeType::kCapsule ? s.x() : 0);
+      b.round = true;
+      b.axis_half = s.y() / 2;
+      b.radius = s.x() + kGrow;
+      break;
+    case ShapeType::kPlane: b.bounded = false; return b;
+    case ShapeType::kMesh: {
+      Eigen::AlignedBox3d box;
+      for (const auto& v : mesh->vertices) box.extend(v);
+      b.centre = box.center();
+      b.half = box.sizes() / 2;
+      break;
+    }
+  }
+  b.half.array() += kGrow;
+  return b;
+}
+
+// The distance between the segments p0 + s d0 and p1 + t d1, s, t in [-1, 1] (half-length
+// vectors d). Clamped closest points: the unconstrained minimum of each parameter given the
+// other, clamped, twice, which is exact for segments (Ericson, Real-Time Collision Detection,
+// 5.1.9, solved here in the symmetric form).
+double SegmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& d0,
+                       const Eigen::Vector3d& p1, const Eigen::Vector3d& d1) {
+  const Eigen::Vector3d r = p0 - p1;
+  const double a = d0.squaredNorm(), e = d1.squaredNorm(), b = d0.dot(d1);
+  const double c = d0.dot(r), f = d1.dot(r);
+  auto clamp1 = [](double x) { return std::clamp(x, -1.0, 1.0); };
+  double s = 0, t = 0;
+  if (a <= 0 && e <= 0) return r.norm();
+  if (a <= 0) {
+    t = clamp1(f / e);
+  } else if (e <= 0) {
+    s = clamp1(-c / a);
+  } else {
+    const double denom = a * e - b * b;  // >= 0; 0 for parallel segments
+    s = denom > 0 ? clamp1((b * f - c * e) / denom) : 0.0;
+    t = (b * s + f) / e;
+    if (t < -1 || t > 1) {
+      t = clamp1(t);
+      s = clamp1((b * t - c) / a);
+    }
+  }
+  return (r + s * d0 - t * d1).norm();
+}
+
 bool BoxesOverlap(const double* a, const double* b) {
   return a[0] <= b[1] && b[0] <= a[1] && a[2] <= b[3] && b[2] <= a[3] && a[4] <= b[5] &&
          b[4] <= a[5];
@@ -149,6 +222,7 @@ struct CollisionWorld::Impl {
     bool posed = true;
     Eigen::Isometry3d X_ref = Eigen::Isometry3d::Identity();
     std::array<double, 6> box_ref{};
+    LocalBox box;  // the shape's box in its own frame (the narrow phase's last cull)
   };
   std::vector<Geom> geoms;
   double margin = kDefaultBroadPhaseMargin;
@@ -232,6 +306,32 @@ struct CollisionWorld::Impl {
       }
     }
     return it->second;
+  }
+
+  // Whether the two geoms' shape boxes, at the poses last set, overlap (the separating-axis
+  // test of the clamp module; touching counts as overlapping). ODE's axis-aligned boxes of a
+  // capsule or a mesh at an angle are far larger than the shape: most pairs whose ODE boxes
+  // overlap are separated here, which costs a fraction of ODE's capsule-box, cylinder-box or
+  // mesh colliders. The boxes hold the shapes, so a pair culled cannot touch.
+  bool ShapeBoxesOverlap(int ia, int ib) const {
+    const Geom& a = geoms[ia];
+    const Geom& b = geoms[ib];
+    if (!a.box.bounded || !b.box.bounded) return true;
+    if (a.box.round && b.box.round) {
+      // Two round shapes: their axis segments' distance against the radii (the capsule or
+      // cylinder against a capsule or cylinder costs ODE a mesh collider).
+      const double d = SegmentDistance(a.X_WG.translation(), a.box.axis_half * a.X_WG.linear().col(2),
+                                       b.X_WG.translation(), b.box.axis_half * b.X_WG.linear().col(2));
+      if (d > a.box.radius + b.box.radius) return false;
+    }
+    clamp::Obb box_a, box_b;
+    box_a.R_WB = a.X_WG.linear();
+    box_a.p_WBo = a.X_WG * a.box.centre;
+    box_a.half = a.box.half;
+    box_b.R_WB = b.X_WG.linear();
+    box_b.p_WBo = b.X_WG * b.box.centre;
+    box_b.half = b.box.half;
+    return clamp::CalcObbOverlap(box_a, box_b);
   }
 
   // ODE's points of one pair, o1 of group a (the normal points from b into a).
@@ -318,10 +418,13 @@ int CollisionWorld::Add(const Shape& shape, int group, const Eigen::Isometry3d& 
     }
   }
   dGeomID proxy = nullptr;
+  LocalBox box = ShapeBox(shape, &mesh);
   if (shape.type == ShapeType::kCapsule || shape.type == ShapeType::kCylinder) {
     // 48 sides: the chord error is 0.2% of the radius, well below the depths that matter.
-    proxy = dCreateTriMesh(nullptr, impl_->AddMeshData(MakeShapeMesh(shape, 48)), nullptr,
-                           nullptr, nullptr);
+    const geometry::TriangleMesh proxy_mesh = MakeShapeMesh(shape, 48);
+    proxy = dCreateTriMesh(nullptr, impl_->AddMeshData(proxy_mesh), nullptr, nullptr, nullptr);
+    for (const auto& v : proxy_mesh.vertices)  // the proxy stands in for the shape: hold it too
+      box.half = box.half.cwiseMax(v.cwiseAbs() + Eigen::Vector3d::Constant(1e-6));
   }
   const int id = static_cast<int>(impl_->geoms.size());
   // The geom's data pointer holds its id, so collision callbacks map back without a search.
@@ -329,6 +432,7 @@ int CollisionWorld::Add(const Shape& shape, int group, const Eigen::Isometry3d& 
   if (proxy) dGeomSetData(proxy, reinterpret_cast<void*>(static_cast<intptr_t>(id)));
   Impl::Geom g{geom, group, placeable, compound, proxy};
   g.radius = BoundingRadius(shape, &mesh);
+  g.box = box;
   impl_->geoms.push_back(g);
   impl_->candidates_valid = false;
   if (placeable) {
@@ -398,7 +502,12 @@ void CollisionWorld::Collide(int group_a, int group_b, std::vector<ContactPatch>
       dReal box_a[6], box_b[6];
       dGeomGetAABB(im.geoms[ia].id, box_a);
       dGeomGetAABB(im.geoms[ib].id, box_b);
-      if (BoxesOverlap(box_a, box_b)) im.CollidePair(im.geoms[ia].id, im.geoms[ib].id, ia, ib);
+      if (!BoxesOverlap(box_a, box_b)) continue;
+      if (!im.ShapeBoxesOverlap(ia, ib)) {
+        ++im.stats.shape_box_culls;
+        continue;
+      }
+      im.CollidePair(im.geoms[ia].id, im.geoms[ib].id, ia, ib);
     }
   } else {
     struct Context {

@@ -80,7 +80,9 @@ class CollisionWorld {
   // again when any geom has moved (translation plus rotation times the shape's radius) by more
   // than half the margin since, so a pair left out is always more than the margin apart and
   // Collide returns exactly what ODE's spaces find. Poses are handed to ODE only for the geoms
-  // of candidate pairs. Margin 0: every evaluation collides the groups' spaces
+  // of candidate pairs. A candidate reaches ODE's colliders when its ODE boxes overlap at the
+  // current poses and so do the oriented boxes that hold the two shapes (a box, a capsule's or
+  // cylinder's box, a mesh's box in its frame; a plane always passes). Margin 0: every evaluation collides the groups' spaces
   // (dSpaceCollide2), every pose handed to ODE as it is set. Throws Error unless finite >= 0.
   void SetBroadPhaseMargin(double margin);
   double broad_phase_margin() const;
@@ -88,6 +90,7 @@ class CollisionWorld {
     long long broad_phase_builds = 0;   // times the candidates were found
     long long narrow_phase_pairs = 0;   // geom pairs passed to ODE's colliders
     long long poses_handed = 0;         // geom poses handed to ODE
+    long long shape_box_culls = 0;      // pairs whose ODE boxes overlapped, their shape boxes not
   };
   Stats stats() const;
 

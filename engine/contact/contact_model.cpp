@@ -101,6 +101,10 @@ struct ContactModel::Impl {
   // Scratch of Evaluate, grown once to the scene's size: the force path does not allocate.
   mutable std::vector<ContactPatch> patches;
   mutable std::vector<Evaluated> evaluated;
+  // The configuration `patches` were collided at (CollidePatches).
+  mutable bool patches_valid = false;
+  mutable double patches_t = 0;
+  mutable SimTK::Vector patches_q;
 
   // Adds a geom with one material, or (`part` given, with areas) one material per body area.
   void Add(const Shape& shape, int group, const std::string& name,
@@ -153,7 +157,18 @@ struct ContactModel::Impl {
 
   // (q, u) => patches => forces, for every checked pair of groups; the result lives in
   // `evaluated` until the next call.
-  const std::vector<Evaluated>& Evaluate(const SimTK::State& s) const {
+  // The touching pairs' patches at s: collided afresh only when the configuration differs
+  // from the last call's. The patches are a function of the bodies' poses, so of (t, q) (t for
+  // prescribed motion). After each control step the simulation asks twice at the step's final
+  // state, once to re-anchor stiction and once for the contact report, where the integrator's
+  // stages asked at others: the second is served from here.
+  void CollidePatches(const SimTK::State& s) const {
+    const SimTK::Vector& q = s.getQ();
+    if (patches_valid && s.getTime() == patches_t && q.size() == patches_q.size()) {
+      bool same = true;
+      for (int i = 0; i < q.size() && same; ++i) same = q[i] == patches_q[i];
+      if (same) return;
+    }
     // A body's geoms are added one after another: read its pose (a cache access) once.
     SimTK::MobilizedBodyIndex last;
     const SimTK::Transform* X_WB = nullptr;
@@ -172,6 +187,13 @@ struct ContactModel::Impl {
                                            std::pair{kBodyPartGroup, kEnvironmentGroup}}) {
       world.Collide(group_a, group_b, &patches);
     }
+    patches_valid = true;
+    patches_t = s.getTime();
+    patches_q = q;
+  }
+
+  const std::vector<Evaluated>& Evaluate(const SimTK::State& s) const {
+    CollidePatches(s);
     evaluated.clear();
     for (const ContactPatch& patch : patches) {
       const Geom& a = geoms[patch.geom_a];

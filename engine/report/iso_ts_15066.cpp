@@ -110,7 +110,7 @@ ContactEpisode EvaluateEpisode(const std::string& body_part, const IsoLimits& li
   return e;
 }
 
-void IsoMonitor::AddBodyPart(const std::string& name, const IsoLimits& limits) {
+int IsoMonitor::AddBodyPart(const std::string& name, const IsoLimits& limits) {
   for (const Part& p : parts_)
     if (p.name == name && p.limits.body_area == limits.body_area)
       throw Error("ISO/TS 15066 monitor: body part '" + name + "' has area '" + limits.body_area +
@@ -119,6 +119,7 @@ void IsoMonitor::AddBodyPart(const std::string& name, const IsoLimits& limits) {
   p.name = name;
   p.limits = limits;
   parts_.push_back(std::move(p));
+  return static_cast<int>(parts_.size()) - 1;
 }
 
 void IsoMonitor::Sample(const std::string& part, const std::string& body_area,
@@ -128,16 +129,25 @@ void IsoMonitor::Sample(const std::string& part, const std::string& body_area,
   });
   if (it == parts_.end())
     throw Error("ISO/TS 15066 monitor: no body part '" + part + "' with area '" + body_area + "'");
+  Sample(static_cast<int>(it - parts_.begin()), sample, links);
+}
+
+void IsoMonitor::Sample(int entry, const ContactSample& sample,
+                        const std::vector<std::string>& links) {
+  if (entry < 0 || entry >= static_cast<int>(parts_.size()))
+    throw Error("ISO/TS 15066 monitor: no entry " + std::to_string(entry) + " (" +
+                std::to_string(parts_.size()) + " body areas)");
+  Part& part = parts_[entry];
   if (!links.empty()) {
-    it->open.push_back(sample);
-    it->open_links.insert(it->open_links.end(), links.begin(), links.end());
+    part.open.push_back(sample);
+    part.open_links.insert(part.open_links.end(), links.begin(), links.end());
     return;
   }
-  if (it->open.empty()) return;
-  it->closed.push_back(
-      EvaluateEpisode(it->name, it->limits, it->open, it->open_links, sample.t, false));
-  it->open.clear();
-  it->open_links.clear();
+  if (part.open.empty()) return;
+  part.closed.push_back(
+      EvaluateEpisode(part.name, part.limits, part.open, part.open_links, sample.t, false));
+  part.open.clear();
+  part.open_links.clear();
 }
 
 IsoReport IsoMonitor::Report(double t_end) const {

@@ -98,11 +98,15 @@ std::string OverallVerdict(const IsoReport& report);
 class IsoMonitor {
  public:
   // One entry per body area of the part (limits.body_area; "" for a part without areas).
-  void AddBodyPart(const std::string& name, const IsoLimits& limits);
+  // Returns the entry's index, for Sample.
+  int AddBodyPart(const std::string& name, const IsoLimits& limits);
   bool empty() const { return parts_.empty(); }
   // One control step of one body area; `links` are the robot links touching it there now.
   void Sample(const std::string& part, const std::string& body_area, const ContactSample& sample,
               const std::vector<std::string>& links);
+  // The same for the entry AddBodyPart returned (a run samples every entry every step: no
+  // search by name). Throws Error for an index it did not return.
+  void Sample(int entry, const ContactSample& sample, const std::vector<std::string>& links);
   // The report at the end of a run at t_end: open episodes count as ongoing.
   IsoReport Report(double t_end) const;
 

@@ -81,7 +81,12 @@ struct Simulation::Impl {
   CsvLog log;
   report::IsoMonitor iso;  // one entry per body part
   // What it samples: (body part or human segment geometry, body area or "").
-  std::vector<std::pair<std::string, std::string>> iso_parts;
+  // The ISO monitor's entries: body part, body area ("" for a part without areas), index.
+  struct IsoEntry {
+    std::string part, area;
+    int entry;
+  };
+  std::vector<IsoEntry> iso_parts;
   // Queued joint moves of the human, by coordinate (index pair), in order.
   std::map<std::pair<int, int>, std::deque<JointMove>> human_moves;
 
@@ -312,16 +317,14 @@ void Simulation::EnsureStarted() {
     limits.region = b.region.name;
     limits.F_qs = b.region.F_qs;
     if (b.areas.empty()) {
-      impl_->iso.AddBodyPart(b.name, limits);
-      impl_->iso_parts.push_back({b.name, ""});
+      impl_->iso_parts.push_back({b.name, "", impl_->iso.AddBodyPart(b.name, limits)});
     }
     for (const scene::IsoBodyArea& a : b.areas) {
       limits.body_area = a.id;
       limits.area_note = a.note;
       limits.pressure_limit = a.p_qs;
       limits.transient_pressure_limit = a.p_transient;
-      impl_->iso.AddBodyPart(b.name, limits);
-      impl_->iso_parts.push_back({b.name, a.id});
+      impl_->iso_parts.push_back({b.name, a.id, impl_->iso.AddBodyPart(b.name, limits)});
     }
   }
   if (const HumanSpec* h = human()) {
@@ -337,8 +340,7 @@ void Simulation::EnsureStarted() {
           limits.area_note = a.note;  // an area not in Table A.2: its limits assumed
           limits.pressure_limit = a.p_qs;
           limits.transient_pressure_limit = a.p_transient;
-          impl_->iso.AddBodyPart(g.name, limits);
-          impl_->iso_parts.push_back({g.name, a.id});
+          impl_->iso_parts.push_back({g.name, a.id, impl_->iso.AddBodyPart(g.name, limits)});
         }
   }
   impl_->contacts_valid = false;
@@ -637,16 +639,15 @@ void Simulation::WriteSamples() {
   if (!im.truth && (!body_parts().empty() || human())) im.truth = MakeClampTruth(*this, im.truth_options);
   if (im.truth) UpdateClampTruth(*this, im.truth.get());
   if (!im.iso.empty()) {
-    auto sample = [&](const std::string& part, const std::string* area) {
-      const PartContact c = SumPartContacts(Contacts(), part, area);
+    for (const Impl::IsoEntry& e : im.iso_parts) {
+      const PartContact c = SumPartContacts(Contacts(), e.part, e.area.empty() ? nullptr : &e.area);
       report::ContactSample s;
       s.t = time();
       s.force = c.f_W.norm();
       s.normal_force = c.normal_force;
       s.area = c.area;
-      im.iso.Sample(part, area ? *area : std::string(), s, c.links);
-    };
-    for (const auto& [part, area] : im.iso_parts) sample(part, area.empty() ? nullptr : &area);
+      im.iso.Sample(e.entry, s, c.links);
+    }
   }
   if (im.log.is_open() && im.step % im.log_every_steps == 0) {
     double* out = im.row.data();

@@ -28,6 +28,16 @@ Eigen::Matrix3d RandomRotation(std::mt19937* rng) {
   return q.normalized().toRotationMatrix();
 }
 
+// A sphere, capsule or cylinder (the pairs the segment test culls).
+Shape RandomRoundShape(std::mt19937* rng) {
+  std::uniform_real_distribution<double> size(0.02, 0.12);
+  switch (std::uniform_int_distribution<int>(0, 2)(*rng)) {
+    case 0: return Shape::Sphere(size(*rng) / 2);
+    case 1: return Shape::Capsule(size(*rng) / 2, size(*rng));
+    default: return Shape::Cylinder(size(*rng) / 2, size(*rng));
+  }
+}
+
 Shape RandomShape(std::mt19937* rng, bool allow_mesh) {
   std::uniform_real_distribution<double> size(0.02, 0.12);
   const int kinds = allow_mesh ? 5 : 4;
@@ -62,6 +72,7 @@ TEST(BroadPhaseTest, SamePatchesAsOdeSpacesOverRandomMotion) {
   std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
   int mismatches = 0, steps_touching = 0, steps = 0;
   long long builds = 0, narrow_broad = 0, narrow_spaces = 0, poses_broad = 0, poses_spaces = 0;
+  long long culls = 0;
   for (int scene = 0; scene < 12; ++scene) {
     std::vector<Placed> geoms;
     const double half = 0.3;  // the geoms move in a 0.6 m cube about the origin
@@ -115,25 +126,93 @@ TEST(BroadPhaseTest, SamePatchesAsOdeSpacesOverRandomMotion) {
     }
     builds += broad.stats().broad_phase_builds;
     narrow_broad += broad.stats().narrow_phase_pairs;
+    culls += broad.stats().shape_box_culls;
+    EXPECT_EQ(spaces.stats().shape_box_culls, 0);
     narrow_spaces += spaces.stats().narrow_phase_pairs;
     poses_broad += broad.stats().poses_handed;
     poses_spaces += spaces.stats().poses_handed;
     EXPECT_EQ(spaces.stats().broad_phase_builds, 0);
   }
-  std::printf("%d steps, %d touching; %lld broad-phase builds; narrow-phase pairs %lld (ODE's "
-              "spaces %lld); poses handed to ODE %lld (%lld)\n", steps, steps_touching, builds,
-              narrow_broad, narrow_spaces, poses_broad, poses_spaces);
+  std::printf("%d steps, %d touching; %lld broad-phase builds; narrow-phase pairs %lld and %lld "
+              "culled by the shape boxes (ODE's spaces %lld); poses handed to ODE %lld (%lld)\n",
+              steps, steps_touching, builds, narrow_broad, culls, narrow_spaces, poses_broad,
+              poses_spaces);
   EXPECT_EQ(mismatches, 0);
   // Not vacuous: most steps touch somewhere, the candidates are reused over many steps, and
   // the walk still makes them be found again now and then.
   EXPECT_GT(steps_touching, steps / 2) << steps_touching << " of " << steps;
   EXPECT_LT(builds, steps / 2) << builds << " builds in " << steps << " steps";
   EXPECT_GT(builds, 12);
-  // The narrow phase sees the same pairs (both test the boxes at the current poses); the
-  // geoms of no candidate pair are never posed in ODE.
+  // The narrow phase sees the pairs ODE's spaces pass to it (both test ODE's boxes at the
+  // current poses) but for those the shape boxes separate; the geoms of no candidate pair are
+  // never posed in ODE.
   EXPECT_GT(narrow_broad, 0);
-  EXPECT_EQ(narrow_broad, narrow_spaces);
+  EXPECT_GT(culls, 0);
+  EXPECT_EQ(narrow_broad + culls, narrow_spaces);
   EXPECT_LT(poses_broad, poses_spaces);
+}
+
+// The shape boxes' and axis segments' cull is safe where it matters, near touch: pairs of
+// random shapes (boxes, spheres, capsules, cylinders, meshes; a third of the pairs both round,
+// a third of those with (almost) parallel axes, where the segments' closest points are
+// ill-conditioned) at random orientations, placed so that the pair's surfaces are within a few
+// millimetres of touching or just inside each other. A world with the cull and one through
+// ODE's spaces (no cull) must give the same patches in every case: a culled pair never has an
+// ODE point.
+TEST(BroadPhaseTest, ShapeBoxCullNeverDropsATouchingPair) {
+  std::mt19937 rng(151226);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int mismatches = 0, touching = 0, cases = 0;
+  long long culls = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const bool round = trial % 3 == 0;
+    const Shape a = round ? RandomRoundShape(&rng) : RandomShape(&rng, true);
+    const Shape b = round ? RandomRoundShape(&rng) : RandomShape(&rng, true);
+    CollisionWorld culled, spaces;
+    spaces.SetBroadPhaseMargin(0);
+    Eigen::Isometry3d X_a = Eigen::Isometry3d::Identity(), X_b = Eigen::Isometry3d::Identity();
+    X_a.linear() = RandomRotation(&rng);
+    X_b.linear() = RandomRotation(&rng);
+    if (trial % 9 == 0) {  // parallel, or within 1e-7 to 1e-2 rad of it
+      const double angle = trial % 18 == 0 ? 0.0 : std::pow(10.0, -7 + 5 * (u(rng) + 1) / 2);
+      X_b.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()) *
+                     X_a.linear();
+    }
+    const int ia = culled.Add(a, 0, X_a), ib = culled.Add(b, 1, X_b);
+    spaces.Add(a, 0, X_a);
+    spaces.Add(b, 1, X_b);
+    // Bring b toward a along a random direction until it first touches (bisection on the
+    // reference's contact), then probe offsets about that distance.
+    const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    auto place = [&](double d) {
+      X_b.translation() = d * dir;
+      culled.SetPose(ib, X_b);
+      spaces.SetPose(ib, X_b);
+    };
+    double lo = 0, hi = 0.5;
+    place(hi);
+    if (!spaces.Collide(0, 1).empty()) continue;
+    for (int k = 0; k < 24; ++k) {  // to 30 nm
+      const double mid = (lo + hi) / 2;
+      place(mid);
+      (spaces.Collide(0, 1).empty() ? hi : lo) = mid;
+    }
+    for (const double offset : {-2e-3, -1e-4, -1e-6, 0.0, 1e-6, 1e-4, 1e-3, 5e-3}) {
+      place(hi + offset);
+      const auto with_cull = culled.Collide(0, 1), reference = spaces.Collide(0, 1);
+      if (!SamePatches(with_cull, reference)) ++mismatches;
+      touching += !reference.empty();
+      ++cases;
+    }
+    (void)ia;
+    culls += culled.stats().shape_box_culls;
+  }
+  std::printf("%d cases, %d touching, %lld culled by the shape boxes\n", cases, touching, culls);
+  EXPECT_EQ(mismatches, 0);
+  // Not vacuous: a third of the probes touch, and some of the rest, within millimetres of
+  // touching, are culled.
+  EXPECT_GT(touching, cases / 4);
+  EXPECT_GT(culls, cases / 50);
 }
 
 // Two geoms far apart never reach the narrow phase, and one moved within half the margin keeps

@@ -212,18 +212,22 @@ TEST(IsoTs15066Test, MonitorSplitsByBodyArea) {
   back.body_area = "back_of_hand_d";
   back.pressure_limit = 200e4;
   back.transient_pressure_limit = 400e4;
-  monitor.AddBodyPart("hand", Palm());
-  monitor.AddBodyPart("hand", back);
+  EXPECT_EQ(monitor.AddBodyPart("hand", Palm()), 0);
+  const int back_entry = monitor.AddBodyPart("hand", back);
+  EXPECT_EQ(back_entry, 1);
   EXPECT_THROW(monitor.AddBodyPart("hand", back), Error);
-  // 230 N/cm^2 on both areas for 1 s: within the palm's 260, above the back's 200.
+  // 230 N/cm^2 on both areas for 1 s: within the palm's 260, above the back's 200. The back
+  // of the hand is sampled by its entry's index, as a run does, the palm by name.
   for (int i = 0; i < 1000; ++i) {
     ContactSample s;
     s.t = i * kDt;
     s.force = s.normal_force = 23;
     s.area = 0.1e-4;
     monitor.Sample("hand", "palm_d", s, {"panda_link7"});
-    monitor.Sample("hand", "back_of_hand_d", s, {"panda_hand"});
+    monitor.Sample(back_entry, s, {"panda_hand"});
   }
+  EXPECT_THROW(monitor.Sample(2, ContactSample{}, {"panda_hand"}), Error);
+  EXPECT_THROW(monitor.Sample(-1, ContactSample{}, {"panda_hand"}), Error);
   const IsoReport r = monitor.Report(1.0);
   ASSERT_EQ(r.contacts.size(), 2u);
   EXPECT_EQ(r.contacts[0].limits.body_area, "palm_d");
