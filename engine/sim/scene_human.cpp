@@ -1,7 +1,8 @@
 // The anthropometric human in Simbody (SceneAssembly's human part): one body per segment that
 // moves on its own joint (a segment beyond a fixed joint joins its parent's body), the trunk
-// on a free mobilizer held by a bushing (the compliant base), and one force element for all
-// joint springs, dampers, range stops and the weights the person carries.
+// on a six-coordinate bushing mobilizer (the compliant base), and one force element for the
+// base's springs and dampers, all joint springs, dampers, range stops and the weights the
+// person carries.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +12,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/format.h"
 #include "geometry/mesh.h"
 #include "robot/robot_internal.h"
 #include "sim/scene_assembly.h"
@@ -66,6 +68,15 @@ struct SceneAssembly::HumanJoints {
     SimTK::MobilizedBodyIndex body;
     SimTK::Vec3 station, f_G;
   };
+  // The compliant base: the trunk's Bushing mobilizer on Ground, its six coordinates (body-fixed
+  // x-y-z angles of the trunk frame in its rest frame, then the trunk origin's offset in the
+  // rest frame, u = qdot) each with a linear spring to 0 and a damper.
+  struct Base {
+    SimTK::MobilizedBodyIndex body;
+    SimTK::Vec6 K, C;      // N m/rad and N m s/rad for the angles, N/m and N s/m for the offset
+    int qi = -1, ui = -1;  // its first entries in the State's q and u, set once realized
+  };
+  Base base;
   std::vector<Joint> joints;
   std::vector<int> index;  // per (segment, coordinate) flattened: entry in joints, -1 if fixed
   std::vector<int> first;  // per segment: its first flattened coordinate
@@ -93,6 +104,10 @@ class HumanForceElement final : public SimTK::Force::Custom::Implementation {
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
     const SimTK::Vector& qs = s.getQ();
     const SimTK::Vector& us = s.getU();
+    // The base: f_i = -(K_i q_i + C_i qdot_i) on each bushing coordinate (see AddHuman).
+    const SceneAssembly::HumanJoints::Base& b = data_->base;
+    for (int i = 0; i < 6; ++i)
+      mobility_forces[b.ui + i] -= b.K[i] * qs[b.qi + i] + b.C[i] * us[b.ui + i];
     for (const auto& j : data_->joints) {
       const double q = qs[j.qi], u = us[j.ui];
       mobility_forces[j.ui] += -j.K * (q - j.q0) - j.D * u + StopTorque(j, q, u);
@@ -103,6 +118,8 @@ class HumanForceElement final : public SimTK::Force::Custom::Implementation {
 
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
     double pe = 0;
+    const SceneAssembly::HumanJoints::Base& b = data_->base;
+    for (int i = 0; i < 6; ++i) pe += 0.5 * b.K[i] * s.getQ()[b.qi + i] * s.getQ()[b.qi + i];
     for (const auto& j : data_->joints) {
       const double q = s.getQ()[j.qi];
       pe += 0.5 * j.K * (q - j.q0) * (q - j.q0);
@@ -146,6 +163,13 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
           throw Error("sim:human: segment '" + g.name + "' has body area '" + id +
                       "', which the body-part database does not hold (its 'areas')");
     }
+  const std::pair<const char*, double> gains[] = {
+      {"stiffness", m.base_stiffness}, {"damping", m.base_damping},
+      {"rotational_stiffness", m.base_rot_stiffness}, {"rotational_damping", m.base_rot_damping}};
+  for (const auto& [name, value] : gains)
+    if (!(std::isfinite(value) && value >= 0))
+      throw Error(std::string("sim:human: base.") + name + " must be finite and >= 0 (got " +
+                  FormatExact(value) + ")");
   const size_t n = m.segments.size();
   // Bodies: a segment on a fixed joint joins its parent's body at its rest pose.
   HumanBodies hb;
@@ -189,15 +213,27 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
     SimTK::Body::Rigid body(SimTK::MassProperties(mass[b], ToVec3(com), SimTK::Inertia(I)));
     SimTK::MobilizedBody mobod;
     if (seg.parent < 0) {
-      // The compliant base: free, held at its rest pose by a bushing (rotation, translation).
+      // The compliant base: the trunk frame B on a Bushing mobilizer from its rest frame X_GB
+      // (F = X_GB on Ground, M = B), with a linear spring and damper on each coordinate,
+      // f_i = -(K_i q_i + C_i qdot_i), applied as mobility forces by the force element.
+      // This is Simbody's Force::LinearBushing between the same two frames, without its cost
+      // of inferring q and qdot from the frames: MobilizedBody_Bushing.h states that the
+      // mobilizer's q (x-y-z body-fixed angles, then p_FM in F) and u = qdot are exactly the
+      // coordinates LinearBushing infers, and Force_LinearBushing.h gives its law as
+      // f_i = -(k_i q_i + c_i qdot_i), energy k_i q_i^2 / 2, in that order (rotations first).
+      // LinearBushing applies f as the body force whose power is f . qdot (the moment ~N f_rot,
+      // N the angle-rate matrix, and f_trans at M's origin along F), which is what a mobility
+      // force on u = qdot does. Its dissipated-energy z is the only thing not kept.
+      // human_base_test.cpp checks the two against each other.
       Eigen::Isometry3d X_WB = spec.X_WH;
       X_WB.translation() += spec.X_WH.linear() * m.p_HB;
       const SimTK::Transform X_GB = robot::internal::ToTransform(X_WB);
-      mobod = SimTK::MobilizedBody::Free(matter_.updGround(), X_GB, body, SimTK::Transform());
+      mobod = SimTK::MobilizedBody::Bushing(matter_.updGround(), X_GB, body, SimTK::Transform());
       const double k = m.base_stiffness, c = m.base_damping;
       const double kr = m.base_rot_stiffness, cr = m.base_rot_damping;
-      SimTK::Force::LinearBushing(forces_, matter_.Ground(), X_GB, mobod, SimTK::Transform(),
-                                  SimTK::Vec6(kr, kr, kr, k, k, k), SimTK::Vec6(cr, cr, cr, c, c, c));
+      joints->base.body = mobod.getMobilizedBodyIndex();
+      joints->base.K = SimTK::Vec6(kr, kr, kr, k, k, k);
+      joints->base.C = SimTK::Vec6(cr, cr, cr, c, c, c);
     } else {
       SimTK::MobilizedBody& parent = hb.bodies[hb.body_of[seg.parent]];
       const SimTK::Rotation R = ToRotation(seg.R_HF);
@@ -240,8 +276,14 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
 }
 
 void SceneAssembly::SetHumanRestState(SimTK::State* s) const {
-  // The person starts at rest in the posture its joint springs hold; the model is realized,
-  // so each coordinate's place in the State is known now.
+  // The person starts at rest in the posture its joint springs hold, the base at its rest
+  // frame (q = 0, the mobilizer's default); the model is realized, so each coordinate's place
+  // in the State is known now.
+  HumanJoints::Base& base = human_joints_->base;
+  const SimTK::MobilizedBody& trunk = matter_.getMobilizedBody(base.body);
+  trunk.setQToFitTransform(*s, SimTK::Transform());
+  base.qi = trunk.getFirstQIndex(*s);
+  base.ui = trunk.getFirstUIndex(*s);
   for (auto& j : human_joints_->joints) {
     const SimTK::MobilizedBody& b = matter_.getMobilizedBody(j.body);
     b.setOneQ(*s, j.k, j.q0);

@@ -7,3 +7,4 @@ clampsim_add_test(sim_clamp_oracle_test SOURCES clamp_oracle_test.cpp LIBS clamp
 clampsim_add_test(sim_clamp_truth_test SOURCES clamp_truth_test.cpp LIBS clampsim_sim)
 clampsim_add_test(sim_integrator_test SOURCES integrator_test.cpp LIBS clampsim_sim)
 clampsim_add_test(sim_human_test SOURCES human_sim_test.cpp LIBS clampsim_lua)
+clampsim_add_test(sim_human_base_test SOURCES human_base_test.cpp LIBS clampsim_lua)
