@@ -30,7 +30,8 @@ class ExternalPointForces : public SimTK::Force::Custom::Implementation {
 
 SceneAssembly::SceneAssembly(const Eigen::Vector3d& gravity_W) : gravity_W_(gravity_W) {
   SimTK::Force::Custom(forces_, new ExternalPointForces(matter_, &external_));
-  SimTK::Force::Gravity(forces_, matter_, SimTK::Vec3(gravity_W.x(), gravity_W.y(), gravity_W.z()));
+  gravity_ = SimTK::Force::Gravity(forces_, matter_,
+                                   SimTK::Vec3(gravity_W.x(), gravity_W.y(), gravity_W.z()));
 }
 
 void SceneAssembly::AddRobot(const robot::RobotDescription& description,

@@ -101,6 +101,7 @@ class SceneAssembly {
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_{system_};
   SimTK::GeneralForceSubsystem forces_{system_};
+  SimTK::Force::Gravity gravity_;  // every body's, but the human's (scene_human.cpp)
   std::vector<ExternalPointForce> external_;
   SimTK::State default_state_;
   bool built_ = false;
@@ -113,7 +114,7 @@ class SceneAssembly {
   std::vector<SprungPart> sprung_;  // parallel to body_parts_; empty body if fixed
   std::vector<scene::Zone> zones_;
   // The human in Simbody (scene_human.cpp): its bodies (a segment held rigid by a fixed joint
-  // is part of its parent's body), and its joints and weights as one force element.
+  // is part of its parent's body), and its base and joints as one force element.
   struct HumanBodies {
     std::vector<SimTK::MobilizedBody> bodies;  // the human's Simbody bodies
     std::vector<int> body_of;                  // per segment: its entry in `bodies`

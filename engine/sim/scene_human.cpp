@@ -1,8 +1,9 @@
 // The anthropometric human in Simbody (SceneAssembly's human part): one body per segment that
 // moves on its own joint (a segment beyond a fixed joint joins its parent's body), the trunk
-// on a six-coordinate bushing mobilizer (the compliant base), and one force element for the
-// base's springs and dampers, all joint springs, dampers, range stops and the weights the
-// person carries.
+// on the compliant base's six coordinates (a Gimbal on a massless carrier's Translation: the
+// coordinates of Simbody's Bushing mobilizer), and one force element for the
+// base's springs and dampers and all joint springs, dampers and range stops. The person holds
+// their own weight: gravity leaves the human's bodies out.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -64,23 +65,20 @@ struct SceneAssembly::HumanJoints {
     // model is realized: the force path reads them without a lookup per coordinate.
     int qi = -1, ui = -1;
   };
-  struct Weight {
-    SimTK::MobilizedBodyIndex body;
-    SimTK::Vec3 station, f_G;
-  };
-  // The compliant base: the trunk's Bushing mobilizer on Ground, its six coordinates (body-fixed
-  // x-y-z angles of the trunk frame in its rest frame, then the trunk origin's offset in the
-  // rest frame, u = qdot) each with a linear spring to 0 and a damper.
+  // The compliant base: six coordinates (body-fixed x-y-z angles of the trunk frame in its
+  // rest frame, then the trunk origin's offset in the rest frame, u = qdot), each with a linear
+  // spring to 0 and a damper: the offset on a massless carrier's Translation mobilizer on
+  // Ground, the angles on the trunk's Gimbal mobilizer on the carrier (see AddHuman).
   struct Base {
-    SimTK::MobilizedBodyIndex body;
-    SimTK::Vec6 K, C;      // N m/rad and N m s/rad for the angles, N/m and N s/m for the offset
-    int qi = -1, ui = -1;  // its first entries in the State's q and u, set once realized
+    SimTK::MobilizedBodyIndex carrier, body;  // body: the trunk
+    SimTK::Vec6 K, C;  // N m/rad and N m s/rad for the angles, N/m and N s/m for the offset
+    int qi[6] = {-1, -1, -1, -1, -1, -1};  // the coordinates' entries in the State's q and u,
+    int ui[6] = {-1, -1, -1, -1, -1, -1};  // set once realized
   };
   Base base;
   std::vector<Joint> joints;
   std::vector<int> index;  // per (segment, coordinate) flattened: entry in joints, -1 if fixed
   std::vector<int> first;  // per segment: its first flattened coordinate
-  std::vector<Weight> weights;
 };
 
 namespace {
@@ -96,30 +94,26 @@ double StopTorque(const SceneAssembly::HumanJoints::Joint& j, double q, double u
 
 class HumanForceElement final : public SimTK::Force::Custom::Implementation {
  public:
-  HumanForceElement(const SimTK::SimbodyMatterSubsystem& matter,
-                    std::shared_ptr<const SceneAssembly::HumanJoints> data)
-      : matter_(matter), data_(std::move(data)) {}
+  explicit HumanForceElement(std::shared_ptr<const SceneAssembly::HumanJoints> data)
+      : data_(std::move(data)) {}
 
-  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
     const SimTK::Vector& qs = s.getQ();
     const SimTK::Vector& us = s.getU();
     // The base: f_i = -(K_i q_i + C_i qdot_i) on each bushing coordinate (see AddHuman).
     const SceneAssembly::HumanJoints::Base& b = data_->base;
-    for (int i = 0; i < 6; ++i)
-      mobility_forces[b.ui + i] -= b.K[i] * qs[b.qi + i] + b.C[i] * us[b.ui + i];
+    for (int i = 0; i < 6; ++i) mobility_forces[b.ui[i]] -= b.K[i] * qs[b.qi[i]] + b.C[i] * us[b.ui[i]];
     for (const auto& j : data_->joints) {
       const double q = qs[j.qi], u = us[j.ui];
       mobility_forces[j.ui] += -j.K * (q - j.q0) - j.D * u + StopTorque(j, q, u);
     }
-    for (const auto& w : data_->weights)
-      matter_.getMobilizedBody(w.body).applyForceToBodyPoint(s, w.station, w.f_G, body_forces);
   }
 
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
     double pe = 0;
     const SceneAssembly::HumanJoints::Base& b = data_->base;
-    for (int i = 0; i < 6; ++i) pe += 0.5 * b.K[i] * s.getQ()[b.qi + i] * s.getQ()[b.qi + i];
+    for (int i = 0; i < 6; ++i) pe += 0.5 * b.K[i] * s.getQ()[b.qi[i]] * s.getQ()[b.qi[i]];
     for (const auto& j : data_->joints) {
       const double q = s.getQ()[j.qi];
       pe += 0.5 * j.K * (q - j.q0) * (q - j.q0);
@@ -132,7 +126,6 @@ class HumanForceElement final : public SimTK::Force::Custom::Implementation {
   bool dependsOnlyOnPositions() const override { return false; }
 
  private:
-  const SimTK::SimbodyMatterSubsystem& matter_;
   std::shared_ptr<const SceneAssembly::HumanJoints> data_;
 };
 
@@ -225,10 +218,20 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
       // N the angle-rate matrix, and f_trans at M's origin along F), which is what a mobility
       // force on u = qdot does. Its dissipated-energy z is the only thing not kept.
       // human_base_test.cpp checks the two against each other.
+      // The six coordinates are split over two mobilizers, a Translation of a massless
+      // carrier then a Gimbal of the trunk on it: X_FM = (I, p) (R(angles), 0) = (R, p), the
+      // Bushing's transform, and both take u = qdot, so the coordinates, their speeds and the
+      // mobility forces are the Bushing's. A six-coordinate mobilizer costs Simbody a general
+      // 6x6 inverse (LAPACK) in its articulated-body pass at every evaluation; two
+      // three-coordinate ones take two closed-form 3x3 inverses (engine/sim/README.md "The
+      // human's compliant base" has the instruction counts).
       Eigen::Isometry3d X_WB = spec.X_WH;
       X_WB.translation() += spec.X_WH.linear() * m.p_HB;
       const SimTK::Transform X_GB = robot::internal::ToTransform(X_WB);
-      mobod = SimTK::MobilizedBody::Bushing(matter_.updGround(), X_GB, body, SimTK::Transform());
+      SimTK::MobilizedBody::Translation carrier(matter_.updGround(), X_GB, SimTK::Body::Massless(),
+                                                SimTK::Transform());
+      joints->base.carrier = carrier.getMobilizedBodyIndex();
+      mobod = SimTK::MobilizedBody::Gimbal(carrier, SimTK::Transform(), body, SimTK::Transform());
       const double k = m.base_stiffness, c = m.base_damping;
       const double kr = m.base_rot_stiffness, cr = m.base_rot_damping;
       joints->base.body = mobod.getMobilizedBodyIndex();
@@ -262,14 +265,16 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
         joints->joints.push_back(j);
       }
     }
-    // The person holds the posture: the body's weight carried at its centre of mass.
-    joints->weights.push_back({mobod.getMobilizedBodyIndex(), ToVec3(com), -mass[b] * ToVec3(gravity_W_)});
+    // The person holds the posture: each body's weight is carried where gravity would pull,
+    // so gravity leaves it out (it applied m g at the centre of mass, and an equal lift there
+    // took it back, at twice the cost).
+    gravity_.setDefaultBodyIsExcluded(mobod, true);
     hb.bodies.push_back(mobod);
   }
   for (size_t i = 0; i < n; ++i)
     for (const human::SegmentGeometry& g : m.segments[i].geometries)
       hb.body_of_geometry[g.name] = hb.body_of[i];
-  SimTK::Force::Custom(forces_, new HumanForceElement(matter_, joints));
+  SimTK::Force::Custom(forces_, new HumanForceElement(joints));
   human_ = spec;
   human_bodies_ = std::move(hb);
   human_joints_ = joints;
@@ -281,9 +286,15 @@ void SceneAssembly::SetHumanRestState(SimTK::State* s) const {
   // in the State is known now.
   HumanJoints::Base& base = human_joints_->base;
   const SimTK::MobilizedBody& trunk = matter_.getMobilizedBody(base.body);
+  const SimTK::MobilizedBody& carrier = matter_.getMobilizedBody(base.carrier);
   trunk.setQToFitTransform(*s, SimTK::Transform());
-  base.qi = trunk.getFirstQIndex(*s);
-  base.ui = trunk.getFirstUIndex(*s);
+  carrier.setQToFitTransform(*s, SimTK::Transform());
+  for (int i = 0; i < 3; ++i) {
+    base.qi[i] = trunk.getFirstQIndex(*s) + i;
+    base.ui[i] = trunk.getFirstUIndex(*s) + i;
+    base.qi[3 + i] = carrier.getFirstQIndex(*s) + i;
+    base.ui[3 + i] = carrier.getFirstUIndex(*s) + i;
+  }
   for (auto& j : human_joints_->joints) {
     const SimTK::MobilizedBody& b = matter_.getMobilizedBody(j.body);
     b.setOneQ(*s, j.k, j.q0);

@@ -1,6 +1,7 @@
-// The human's compliant base: the trunk on a Bushing mobilizer, its springs and dampers as
-// mobility forces, moves as Simbody's own Force::LinearBushing on a free trunk (built here,
-// independently, as the reference), holds a push with the springs' deflection, and comes back
+// The human's compliant base: the trunk on a Gimbal on a massless carrier's Translation (the
+// six coordinates of Simbody's Bushing mobilizer), its springs and dampers as mobility forces,
+// moves as Simbody's own Force::LinearBushing on a free trunk (built here, independently, as the
+// reference), holds a push with the springs' deflection, and comes back
 // to rest with its energy decreasing.
 #include <algorithm>
 #include <cmath>
@@ -32,7 +33,7 @@ HumanSpec Person(bool rigid = false) {
   return test::MakePerson(options, X_WH);
 }
 
-// A scene with only the human: mobilized body 1 is its base (the trunk).
+// A scene with only the human: mobilized body 1 is the base's carrier, 2 the trunk.
 std::unique_ptr<SceneAssembly> HumanScene(bool rigid = false) {
   auto scene = std::make_unique<SceneAssembly>(kGravity_W);
   scene->AddHuman(Person(rigid));
@@ -40,9 +41,32 @@ std::unique_ptr<SceneAssembly> HumanScene(bool rigid = false) {
   return scene;
 }
 
-const SimTK::MobilizedBody& Base(const SceneAssembly& scene) {
+const SimTK::MobilizedBody& Carrier(const SceneAssembly& scene) {
   return scene.system().getMatterSubsystem().getMobilizedBody(SimTK::MobilizedBodyIndex(1));
 }
+const SimTK::MobilizedBody& Trunk(const SceneAssembly& scene) {
+  return scene.system().getMatterSubsystem().getMobilizedBody(SimTK::MobilizedBodyIndex(2));
+}
+// The base's six coordinates in the Bushing's order (angles, then offset), their speeds, and
+// the State entries of the speeds.
+SimTK::Vec6 BaseQ(const SceneAssembly& scene, const SimTK::State& s) {
+  const SimTK::Vector a = Trunk(scene).getQAsVector(s), p = Carrier(scene).getQAsVector(s);
+  return SimTK::Vec6(a[0], a[1], a[2], p[0], p[1], p[2]);
+}
+SimTK::Vec6 BaseU(const SceneAssembly& scene, const SimTK::State& s) {
+  const SimTK::Vector a = Trunk(scene).getUAsVector(s), p = Carrier(scene).getUAsVector(s);
+  return SimTK::Vec6(a[0], a[1], a[2], p[0], p[1], p[2]);
+}
+int BaseUIndex(const SceneAssembly& scene, const SimTK::State& s, int i) {
+  return i < 3 ? Trunk(scene).getFirstUIndex(s) + i : Carrier(scene).getFirstUIndex(s) + i - 3;
+}
+void SetBase(const SceneAssembly& scene, SimTK::State* s, const SimTK::Vec6& q, const SimTK::Vec6& u) {
+  Trunk(scene).setQFromVector(*s, SimTK::Vector(SimTK::Vec3(q[0], q[1], q[2])));
+  Trunk(scene).setUFromVector(*s, SimTK::Vector(SimTK::Vec3(u[0], u[1], u[2])));
+  Carrier(scene).setQFromVector(*s, SimTK::Vector(SimTK::Vec3(q[3], q[4], q[5])));
+  Carrier(scene).setUFromVector(*s, SimTK::Vector(SimTK::Vec3(u[3], u[4], u[5])));
+}
+
 
 // Forces copied from the scene at one state: every body force and every mobility force
 // except the base's, applied as they are (the reference's bodies are where the scene's are).
@@ -62,8 +86,9 @@ class CopiedForces final : public SimTK::Force::Custom::Implementation {
 };
 
 // The human built the old way, from the scene's own bodies: the same tree, mass properties and
-// joint frames, but the base on a Free mobilizer held by Simbody's Force::LinearBushing between
-// the base's rest frame on Ground and the trunk frame, with the base's gains.
+// joint frames, but the trunk on a Free mobilizer held by Simbody's Force::LinearBushing between
+// the base's rest frame on Ground and the trunk frame, with the base's gains. The carrier
+// becomes a massless body welded at the rest frame, so that the bodies keep their indices.
 struct Reference {
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter{system};
@@ -83,9 +108,18 @@ struct Reference {
       SimTK::MobilizedBody& parent = bodies[b.getParentMobilizedBody().getMobilizedBodyIndex()];
       const SimTK::Body::Rigid body(b.getBody().getDefaultRigidBodyMassProperties());
       const SimTK::Transform X_PF = b.getDefaultInboardFrame(), X_BM = b.getDefaultOutboardFrame();
-      if (SimTK::MobilizedBody::Bushing::isInstanceOf(b)) {
-        bodies.push_back(SimTK::MobilizedBody::Free(parent, X_PF, body, X_BM));
-        bushing = SimTK::Force::LinearBushing(forces, parent, X_PF, bodies.back(), X_BM, K, C);
+      if (i == 1) {
+        EXPECT_TRUE(SimTK::MobilizedBody::Translation::isInstanceOf(b));
+        EXPECT_EQ(b.getBody().getDefaultRigidBodyMassProperties().getMass(), 0);
+        bodies.push_back(SimTK::MobilizedBody::Weld(parent, X_PF, SimTK::Body::Massless(), X_BM));
+      } else if (i == 2) {  // the trunk: its rest frame is the carrier's inboard frame
+        EXPECT_TRUE(SimTK::MobilizedBody::Gimbal::isInstanceOf(b));
+        const SimTK::MobilizedBody& carrier = b.getParentMobilizedBody();
+        const SimTK::Transform X_GF = carrier.getDefaultInboardFrame();
+        EXPECT_EQ(b.getDefaultInboardFrame().p().norm(), 0);  // the Gimbal sits at the carrier
+        EXPECT_EQ(carrier.getDefaultOutboardFrame().p().norm(), 0);
+        bodies.push_back(SimTK::MobilizedBody::Free(bodies[0], X_GF, body, X_BM));
+        bushing = SimTK::Force::LinearBushing(forces, bodies[0], X_GF, bodies.back(), X_BM, K, C);
       } else if (SimTK::MobilizedBody::Gimbal::isInstanceOf(b)) {
         bodies.push_back(SimTK::MobilizedBody::Gimbal(parent, X_PF, body, X_BM));
       } else if (SimTK::MobilizedBody::Universal::isInstanceOf(b)) {
@@ -110,9 +144,14 @@ struct Reference {
     const SimTK::Vector& f = scene.system().getMobilityForces(s, SimTK::Stage::Dynamics);
     for (SimTK::MobilizedBodyIndex i(1); i < m.getNumBodies(); ++i) {
       const SimTK::MobilizedBody& b = m.getMobilizedBody(i);
-      if (SimTK::MobilizedBody::Bushing::isInstanceOf(b)) {
-        bodies[i].setQToFitTransform(state, b.getMobilizerTransform(s));
-        bodies[i].setUToFitVelocity(state, b.getMobilizerVelocity(s));
+      if (i == 1) continue;  // the carrier: welded in the reference
+      if (i == 2) {
+        // The trunk in its rest frame: the carrier's offset, then the Gimbal's rotation (the
+        // carrier does not turn, so both mobilizers' frames are aligned with the rest frame).
+        const SimTK::MobilizedBody& carrier = b.getParentMobilizedBody();
+        bodies[i].setQToFitTransform(state, carrier.getMobilizerTransform(s) * b.getMobilizerTransform(s));
+        bodies[i].setUToFitVelocity(
+            state, SimTK::SpatialVec(b.getMobilizerVelocity(s)[0], carrier.getMobilizerVelocity(s)[1]));
         continue;
       }
       bodies[i].setQFromVector(state, b.getQAsVector(s));
@@ -126,24 +165,11 @@ struct Reference {
 
 double Norm(const SimTK::SpatialVec& v) { return std::sqrt(v[0].normSqr() + v[1].normSqr()); }
 
-// Gravity's potential energy of the scene's bodies, as Force::Gravity counts it.
-double GravityPotential(const SceneAssembly& scene, const SimTK::State& s) {
-  const SimTK::SimbodyMatterSubsystem& matter = scene.system().getMatterSubsystem();
-  scene.system().realize(s, SimTK::Stage::Position);
-  double pe = 0;
-  for (SimTK::MobilizedBodyIndex i(1); i < matter.getNumBodies(); ++i) {
-    const SimTK::MobilizedBody& b = matter.getMobilizedBody(i);
-    const SimTK::Vec3 p = b.findMassCenterLocationInGround(s);
-    pe -= b.getBodyMass(s) * (kGravity_W.x() * p[0] + kGravity_W.y() * p[1] + kGravity_W.z() * p[2]);
-  }
-  return pe;
-}
-
-// The human's mechanical energy: kinetic plus its springs' (the weights the person carries
-// cancel gravity on every body, so gravity's potential is left out).
+// The human's mechanical energy: kinetic plus its springs' (the person holds their own
+// weight: gravity leaves the human's bodies out, and has no potential energy of them).
 double MechanicalEnergy(const SceneAssembly& scene, const SimTK::State& s) {
   scene.system().realize(s, SimTK::Stage::Dynamics);
-  return scene.system().calcEnergy(s) - GravityPotential(scene, s);
+  return scene.system().calcEnergy(s);
 }
 
 // Tests that the new base has the old one's physics: at random base displacements (rotations
@@ -152,11 +178,10 @@ double MechanicalEnergy(const SceneAssembly& scene, const SimTK::State& s) {
 // frames, the base's mobility forces are LinearBushing's generalized forces, its springs'
 // energy is LinearBushing's, and every body's spatial acceleration is the reference's to 1e-9
 // relative.
-TEST(HumanBaseTest, BushingMobilizerMatchesSimbodysLinearBushingOnAFreeBase) {
+TEST(HumanBaseTest, BaseCoordinatesMatchSimbodysLinearBushingOnAFreeTrunk) {
   const auto scene = HumanScene();
-  const SimTK::MobilizedBody& base = Base(*scene);
-  ASSERT_TRUE(SimTK::MobilizedBody::Bushing::isInstanceOf(base));
-  ASSERT_EQ(base.getNumQ(scene->default_state()), 6);  // no quaternion
+  ASSERT_EQ(Carrier(*scene).getNumQ(scene->default_state()), 3);  // no quaternion
+  ASSERT_EQ(Trunk(*scene).getNumQ(scene->default_state()), 3);
   // No LinearBushing is left: it would hold its dissipated energy in a z.
   EXPECT_EQ(scene->default_state().getNZ(), 0);
   const human::HumanModel& model = Person().model;
@@ -175,16 +200,15 @@ TEST(HumanBaseTest, BushingMobilizerMatchesSimbodysLinearBushingOnAFreeBase) {
       q[i] = 0.3 * unit(rng), q[3 + i] = 0.04 * unit(rng);
       u[i] = 2.0 * unit(rng), u[3 + i] = 0.3 * unit(rng);
     }
-    base.setQFromVector(s, SimTK::Vector(q));
-    base.setUFromVector(s, SimTK::Vector(u));
+    SetBase(*scene, &s, q, u);
     // The base's springs' energy: the human's with its joints at their rest angles.
     SimTK::State at_rest = s;
     scene->system().realize(at_rest, SimTK::Stage::Dynamics);
     ref.MatchAndRealize(*scene, at_rest);
     const double e_ref = ref.bushing.getPotentialEnergy(ref.state);
-    const double e = scene->system().calcPotentialEnergy(at_rest) - GravityPotential(*scene, at_rest);
+    const double e = scene->system().calcPotentialEnergy(at_rest);
     EXPECT_NEAR(e, e_ref, 1e-9 * e_ref) << "sample " << sample;
-    for (SimTK::MobilizedBodyIndex i(2); i < matter.getNumBodies(); ++i) {
+    for (SimTK::MobilizedBodyIndex i(3); i < matter.getNumBodies(); ++i) {
       const SimTK::MobilizedBody& b = matter.getMobilizedBody(i);
       for (int j = 0; j < b.getNumQ(s); ++j) {
         b.setOneQ(s, j, b.getOneQ(s, j) + 0.2 * unit(rng));
@@ -198,17 +222,19 @@ TEST(HumanBaseTest, BushingMobilizerMatchesSimbodysLinearBushingOnAFreeBase) {
     const SimTK::Vec6 q_ref = ref.bushing.getQ(ref.state), qdot_ref = ref.bushing.getQDot(ref.state);
     const SimTK::Vec6 f_ref = ref.bushing.getF(ref.state);
     const SimTK::Vector& f = scene->system().getMobilityForces(s, SimTK::Stage::Dynamics);
+    EXPECT_EQ(BaseQ(*scene, s), q);
+    EXPECT_EQ(BaseU(*scene, s), u);
     for (int i = 0; i < 6; ++i) {
       EXPECT_NEAR(q[i], q_ref[i], 1e-12) << "q " << i;
       EXPECT_NEAR(u[i], qdot_ref[i], 1e-12 * (1 + std::abs(u[i]))) << "u " << i;
-      EXPECT_NEAR(f[base.getFirstUIndex(s) + i], f_ref[i], 1e-9 * std::abs(f_ref[i]) + 1e-9) << "f " << i;
+      EXPECT_NEAR(f[BaseUIndex(*scene, s, i)], f_ref[i], 1e-9 * std::abs(f_ref[i]) + 1e-9) << "f " << i;
     }
     // The accelerations, relative to the largest of the reference's.
     double scale = 0;
     for (SimTK::MobilizedBodyIndex i(1); i < matter.getNumBodies(); ++i)
       scale = std::max(scale, Norm(ref.bodies[i].getBodyAcceleration(ref.state)));
     ASSERT_GT(scale, 1.0);  // the springs are stretched: not a state at rest
-    for (SimTK::MobilizedBodyIndex i(1); i < matter.getNumBodies(); ++i) {
+    for (SimTK::MobilizedBodyIndex i(2); i < matter.getNumBodies(); ++i) {  // not the carrier
       const SimTK::SpatialVec A = matter.getMobilizedBody(i).getBodyAcceleration(s);
       const SimTK::SpatialVec A_ref = ref.bodies[i].getBodyAcceleration(ref.state);
       EXPECT_LT(Norm(A - A_ref), 1e-9 * scale) << "body " << i << ": " << A << " vs " << A_ref;
@@ -224,8 +250,7 @@ TEST(HumanBaseTest, BushingMobilizerMatchesSimbodysLinearBushingOnAFreeBase) {
 // joints fixed), so the base's modes are the only ones.
 TEST(HumanBaseTest, PushedBaseHoldsItsDeflectionAndReturnsToRest) {
   auto scene = HumanScene(true);
-  ASSERT_EQ(scene->system().getMatterSubsystem().getNumBodies(), 2);
-  const SimTK::MobilizedBody& base = Base(*scene);
+  ASSERT_EQ(scene->system().getMatterSubsystem().getNumBodies(), 3);  // Ground, carrier, trunk
   const HumanSpec person = Person();
   const double k = person.model.base_stiffness;
   const Eigen::Vector3d f_W(60, -80, 0);
@@ -245,7 +270,7 @@ TEST(HumanBaseTest, PushedBaseHoldsItsDeflectionAndReturnsToRest) {
   SimTK::State pushed = run(scene->default_state(), 1.5, nullptr);
   // The rest frame is the person's (yaw 0.7 about z): the offset p_FM is expressed in it.
   const Eigen::Vector3d p_F = person.X_WH.linear().transpose() * f_W / k;
-  const SimTK::Vector q = base.getQAsVector(pushed);
+  const SimTK::Vec6 q = BaseQ(*scene, pushed);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(q[3 + i], p_F(i), 1e-3 * p_F.norm()) << "offset " << i;
     EXPECT_LT(std::abs(q[i]), 1e-4) << "angle " << i;
@@ -262,7 +287,7 @@ TEST(HumanBaseTest, PushedBaseHoldsItsDeflectionAndReturnsToRest) {
     previous = energy[n];
   }
   EXPECT_LT(energy.back(), 1e-6 * e0);
-  const SimTK::Vector q_end = base.getQAsVector(rest), u_end = base.getUAsVector(rest);
+  const SimTK::Vec6 q_end = BaseQ(*scene, rest), u_end = BaseU(*scene, rest);
   for (int i = 0; i < 6; ++i) {
     EXPECT_LT(std::abs(q_end[i]), 1e-6) << "q " << i;
     EXPECT_LT(std::abs(u_end[i]), 1e-5) << "u " << i;
