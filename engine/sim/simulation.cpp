@@ -501,6 +501,16 @@ int64_t Simulation::integrator_steps() const {
   return impl_->integrator ? impl_->integrator->getNumStepsTaken() : 0;
 }
 
+Simulation::IntegratorWork Simulation::integrator_work() const {
+  IntegratorWork w;
+  if (const SimTK::Integrator* i = impl_->integrator.get()) {
+    w.attempted = i->getNumStepsAttempted();
+    w.error_test_failures = i->getNumErrorTestFailures();
+    w.realizations = i->getNumRealizations();
+  }
+  return w;
+}
+
 // One control step, t_k -> t_k + dt. The stages and their data are described in README.md.
 void Simulation::StepOnce() {
   const double t = time();

@@ -239,6 +239,12 @@ class Simulation {
   // contacts it would have had are unknown.
   report::IsoReport iso_report() const;
   int64_t integrator_steps() const;
+  // What the error-controlled integrator did so far: steps attempted (taken plus rejected),
+  // the rejections by its error test, and its realizations of the state derivative.
+  struct IntegratorWork {
+    int64_t attempted = 0, error_test_failures = 0, realizations = 0;
+  };
+  IntegratorWork integrator_work() const;
 
  private:
   struct Impl;

@@ -122,7 +122,10 @@ void WriteSummary(const Simulation& sim) {
   j["integrator"] = {{"method", o.integrator},
                      {"accuracy", o.accuracy},
                      {"max_step", o.max_step > 0 ? o.max_step : o.dt},
-                     {"steps", sim.integrator_steps()}};
+                     {"steps", sim.integrator_steps()},
+                     {"attempted", sim.integrator_work().attempted},
+                     {"error_test_failures", sim.integrator_work().error_test_failures},
+                     {"realizations", sim.integrator_work().realizations}};
   if (o.integrator == "fixed") j["integrator"]["substeps"] = static_cast<int64_t>(o.substeps);
   if (sim.has_robot()) {
     const robot::Robot& r = sim.robot();
