@@ -208,8 +208,12 @@ struct ContactModel::Impl {
       e.patch = patch;
       e.body_a = a.body;
       e.body_b = b.body;
-      e.p_A = body_a.findStationAtGroundPoint(s, p_W);
-      e.p_B = body_b.findStationAtGroundPoint(s, p_W);
+      // Each body's pose and velocity read once (a cache access each); the station formulas
+      // are MobilizedBody's findStation* ones, term for term.
+      const SimTK::Transform& X_WA = body_a.getBodyTransform(s);
+      const SimTK::Transform& X_WB = body_b.getBodyTransform(s);
+      e.p_A = ~X_WA * p_W;
+      e.p_B = ~X_WB * p_W;
       // The tissue at the contact point: the material of the body area it falls in (body
       // parts never touch each other, so at most one side has areas).
       const int area_a = AreaAt(a, e.p_A), area_b = AreaAt(b, e.p_B);
@@ -217,8 +221,10 @@ struct ContactModel::Impl {
       e.pair = (a.first_slot + area_a) * static_cast<int>(materials.size()) + b.first_slot + area_b;
       const Material& m = combined[e.pair];
       // Relative velocity of a's material point against b's at the contact point.
-      const Eigen::Vector3d v = ToEigen(body_a.findStationVelocityInGround(s, e.p_A) -
-                                        body_b.findStationVelocityInGround(s, e.p_B));
+      const SimTK::SpatialVec& V_WA = body_a.getBodyVelocity(s);
+      const SimTK::SpatialVec& V_WB = body_b.getBodyVelocity(s);
+      const Eigen::Vector3d v = ToEigen((V_WA[1] + V_WA[0] % (X_WA.R() * e.p_A)) -
+                                        (V_WB[1] + V_WB[0] % (X_WB.R() * e.p_B)));
       const double depth_rate = -v.dot(patch.n_W);
       const double f_n = CalcNormalForce(m, patch.depth, depth_rate);
       const Eigen::Vector3d v_t = v - v.dot(patch.n_W) * patch.n_W;
@@ -231,8 +237,7 @@ struct ContactModel::Impl {
         CalcStictionGains(m, patch.depth, options.stiction_ratio, options.stiction_min_stretch,
                           &e.k_t, &c_t);
         if (const Anchor* anchor = FindAnchor(e.key)) {
-          const Eigen::Vector3d s_W = ToEigen(body_a.findStationLocationInGround(s, anchor->a_A) -
-                                              body_b.findStationLocationInGround(s, anchor->a_B));
+          const Eigen::Vector3d s_W = ToEigen(X_WA * anchor->a_A - X_WB * anchor->a_B);
           e.s_t = s_W - s_W.dot(patch.n_W) * patch.n_W;
         }
         f_t = CalcStictionForce(m.friction, f_n, e.s_t, v_t, e.k_t, c_t);
