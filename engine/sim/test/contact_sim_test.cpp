@@ -110,6 +110,31 @@ TEST(ContactSimTest, BouncingSphereNeverGainsEnergy) {
   }
 }
 
+// Tests that the contact report follows the configuration a script sets at one instant: the
+// contact model collides once per configuration (t, q) and serves repeated questions from it,
+// so a new q at the same t must be collided afresh (sphere of radius 5 cm over a floor at z = 0).
+TEST(ContactSimTest, ContactsFollowTheConfigurationSetAtOneInstant) {
+  SimulationOptions options;
+  options.duration = 1.0;
+  Simulation sim(options);
+  sim.AddRobot(robot::LoadUrdf(BallUrdf()), NoDrive(1), Rigid());
+  sim.SetContactOptions(RigidCovers());
+  sim.AddEnvironmentPart(Floor(5e4, 0, 0));
+  for (const double z : {0.04, 0.2, 0.045, 0.045, 0.0499, 0.06, 0.03}) {
+    sim.SetConfiguration(Eigen::VectorXd::Constant(1, z), Eigen::VectorXd::Zero(1), false);
+    const std::vector<contact::PairReport> contacts = sim.Contacts();
+    const double depth = 0.05 - z;
+    SCOPED_TRACE("z = " + std::to_string(z));
+    if (depth <= 0) {
+      EXPECT_TRUE(contacts.empty());
+      continue;
+    }
+    ASSERT_EQ(contacts.size(), 1u);
+    EXPECT_NEAR(contacts[0].depth, depth, 1e-9);
+    EXPECT_NEAR(contacts[0].normal_force, 5e4 * depth, 1e-4);
+  }
+}
+
 // Tests that a sphere resting on a linear floor settles at the depth m g / k within 1%.
 TEST(ContactSimTest, RestingDepthIsWeightOverStiffness) {
   SimulationOptions options;
