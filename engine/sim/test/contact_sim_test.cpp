@@ -80,6 +80,13 @@ contact::ContactOptions RigidCovers() {
   return o;
 }
 
+// The ball on its slider over a floor of the given law (the ball's side rigid).
+void AddBallOverFloor(Simulation* sim, double stiffness, double dissipation) {
+  sim->AddRobot(robot::LoadUrdf(BallUrdf()), NoDrive(1), Rigid());
+  sim->SetContactOptions(RigidCovers());
+  sim->AddEnvironmentPart(Floor(stiffness, dissipation, 0));
+}
+
 // Tests that with dissipation >= 0 a bouncing sphere never gains energy (kinetic + gravity +
 // contact elastic), and loses it when dissipation > 0.
 TEST(ContactSimTest, BouncingSphereNeverGainsEnergy) {
@@ -88,9 +95,7 @@ TEST(ContactSimTest, BouncingSphereNeverGainsEnergy) {
     options.accuracy = 1e-8;
     options.duration = 1.0;
     Simulation sim(options);
-    sim.AddRobot(robot::LoadUrdf(BallUrdf()), NoDrive(1), Rigid());
-    sim.SetContactOptions(RigidCovers());
-    sim.AddEnvironmentPart(Floor(2e4, c, 0));
+    AddBallOverFloor(&sim, 2e4, c);
     sim.SetConfiguration(Eigen::VectorXd::Constant(1, 0.15), Eigen::VectorXd::Zero(1), false);
     const double e0 = sim.energy();
     double worst = 0, min_q = 1;
@@ -117,9 +122,7 @@ TEST(ContactSimTest, ContactsFollowTheConfigurationSetAtOneInstant) {
   SimulationOptions options;
   options.duration = 1.0;
   Simulation sim(options);
-  sim.AddRobot(robot::LoadUrdf(BallUrdf()), NoDrive(1), Rigid());
-  sim.SetContactOptions(RigidCovers());
-  sim.AddEnvironmentPart(Floor(5e4, 0, 0));
+  AddBallOverFloor(&sim, 5e4, 0);
   for (const double z : {0.04, 0.2, 0.045, 0.045, 0.0499, 0.06, 0.03}) {
     sim.SetConfiguration(Eigen::VectorXd::Constant(1, z), Eigen::VectorXd::Zero(1), false);
     const std::vector<contact::PairReport> contacts = sim.Contacts();
@@ -140,9 +143,7 @@ TEST(ContactSimTest, RestingDepthIsWeightOverStiffness) {
   SimulationOptions options;
   options.duration = 2.0;
   Simulation sim(options);
-  sim.AddRobot(robot::LoadUrdf(BallUrdf()), NoDrive(1), Rigid());
-  sim.SetContactOptions(RigidCovers());
-  sim.AddEnvironmentPart(Floor(5e4, 2.0, 0));
+  AddBallOverFloor(&sim, 5e4, 2.0);
   sim.SetConfiguration(Eigen::VectorXd::Constant(1, 0.05), Eigen::VectorXd::Zero(1), false);
   sim.Run();
   const std::vector<contact::PairReport> contacts = sim.Contacts();
