@@ -86,8 +86,9 @@ double BoundingRadius(const Shape& shape, const geometry::TriangleMesh* mesh) {
 }
 
 // A box in the geom's frame that holds the shape (planes have none): half extents `half` about
-// `centre`. Grown by a micrometre so that round-off in ODE's colliders can never put a point of
-// the shape outside it.
+// `centre`. Grown by kShapeBoxGrowth so that round-off in ODE's colliders can never put a point
+// of the shape outside it.
+constexpr double kShapeBoxGrowth = 1e-6;  // m
 struct LocalBox {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
@@ -98,7 +99,7 @@ struct LocalBox {
   double axis_half = 0, radius = 0;
 };
 LocalBox ShapeBox(const Shape& shape, const geometry::TriangleMesh* mesh) {
-  constexpr double kGrow = 1e-6;
+  constexpr double kGrow = kShapeBoxGrowth;
   const Eigen::Vector3d& s = shape.size;
   LocalBox b;
   b.bounded = true;
@@ -222,7 +223,7 @@ struct CollisionWorld::Impl {
     bool posed = true;
     Eigen::Isometry3d X_ref = Eigen::Isometry3d::Identity();
     std::array<double, 6> box_ref{};
-    LocalBox box;  // the shape's box in its own frame (the narrow phase's last cull)
+    LocalBox box{};  // the shape's box in its own frame (the narrow phase's last cull)
   };
   std::vector<Geom> geoms;
   double margin = kDefaultBroadPhaseMargin;
@@ -424,7 +425,7 @@ int CollisionWorld::Add(const Shape& shape, int group, const Eigen::Isometry3d& 
     const geometry::TriangleMesh proxy_mesh = MakeShapeMesh(shape, 48);
     proxy = dCreateTriMesh(nullptr, impl_->AddMeshData(proxy_mesh), nullptr, nullptr, nullptr);
     for (const auto& v : proxy_mesh.vertices)  // the proxy stands in for the shape: hold it too
-      box.half = box.half.cwiseMax(v.cwiseAbs() + Eigen::Vector3d::Constant(1e-6));
+      box.half = box.half.cwiseMax(v.cwiseAbs() + Eigen::Vector3d::Constant(kShapeBoxGrowth));
   }
   const int id = static_cast<int>(impl_->geoms.size());
   // The geom's data pointer holds its id, so collision callbacks map back without a search.

@@ -155,13 +155,11 @@ struct ContactModel::Impl {
     return area;
   }
 
-  // (q, u) => patches => forces, for every checked pair of groups; the result lives in
-  // `evaluated` until the next call.
   // The touching pairs' patches at s: collided afresh only when the configuration differs
   // from the last call's. The patches are a function of the bodies' poses, so of (t, q) (t for
-  // prescribed motion). After each control step the simulation asks twice at the step's final
-  // state, once to re-anchor stiction and once for the contact report, where the integrator's
-  // stages asked at others: the second is served from here.
+  // prescribed motion). After each control step the step's final state is asked for three
+  // times (to re-anchor stiction, for the contact report, and by the next step's first stage):
+  // one collision serves them.
   void CollidePatches(const SimTK::State& s) const {
     const SimTK::Vector& q = s.getQ();
     if (patches_valid && s.getTime() == patches_t && q.size() == patches_q.size()) {
@@ -192,6 +190,8 @@ struct ContactModel::Impl {
     patches_q = q;
   }
 
+  // (q, u) => patches => forces, for every checked pair of groups; the result lives in
+  // `evaluated` until the next call.
   const std::vector<Evaluated>& Evaluate(const SimTK::State& s) const {
     CollidePatches(s);
     evaluated.clear();

@@ -206,25 +206,20 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
     SimTK::Body::Rigid body(SimTK::MassProperties(mass[b], ToVec3(com), SimTK::Inertia(I)));
     SimTK::MobilizedBody mobod;
     if (seg.parent < 0) {
-      // The compliant base: the trunk frame B on a Bushing mobilizer from its rest frame X_GB
-      // (F = X_GB on Ground, M = B), with a linear spring and damper on each coordinate,
-      // f_i = -(K_i q_i + C_i qdot_i), applied as mobility forces by the force element.
-      // This is Simbody's Force::LinearBushing between the same two frames, without its cost
-      // of inferring q and qdot from the frames: MobilizedBody_Bushing.h states that the
-      // mobilizer's q (x-y-z body-fixed angles, then p_FM in F) and u = qdot are exactly the
-      // coordinates LinearBushing infers, and Force_LinearBushing.h gives its law as
-      // f_i = -(k_i q_i + c_i qdot_i), energy k_i q_i^2 / 2, in that order (rotations first).
-      // LinearBushing applies f as the body force whose power is f . qdot (the moment ~N f_rot,
-      // N the angle-rate matrix, and f_trans at M's origin along F), which is what a mobility
-      // force on u = qdot does. Its dissipated-energy z is the only thing not kept.
-      // human_base_test.cpp checks the two against each other.
-      // The six coordinates are split over two mobilizers, a Translation of a massless
-      // carrier then a Gimbal of the trunk on it: X_FM = (I, p) (R(angles), 0) = (R, p), the
-      // Bushing's transform, and both take u = qdot, so the coordinates, their speeds and the
-      // mobility forces are the Bushing's. A six-coordinate mobilizer costs Simbody a general
-      // 6x6 inverse (LAPACK) in its articulated-body pass at every evaluation; two
-      // three-coordinate ones take two closed-form 3x3 inverses (engine/sim/README.md "The
-      // human's compliant base" has the instruction counts).
+      // The compliant base: the trunk frame B in its rest frame X_GB on Ground with the six
+      // coordinates of Simbody's Bushing mobilizer (x-y-z body-fixed angles, then p_FM in F;
+      // u = qdot), each with a linear spring and damper, f_i = -(K_i q_i + C_i qdot_i), applied
+      // as mobility forces by the force element. This is Force::LinearBushing between the same
+      // frames on a free trunk: MobilizedBody_Bushing.h states that the mobilizer's q are
+      // exactly the coordinates LinearBushing infers, and Force_LinearBushing.h gives its law
+      // on them (rotations first), applied as the body force whose power is f . qdot, which is
+      // what a mobility force on u = qdot does (its dissipated-energy z is not kept).
+      // The coordinates sit on two mobilizers, a massless carrier's Translation and the
+      // trunk's Gimbal on it: X_FM = (I, p) (R, 0) = (R, p), the Bushing's transform, with
+      // u = qdot on both. A six-coordinate mobilizer costs Simbody a LAPACK 6x6 inverse in its
+      // articulated-body pass at every evaluation, two three-coordinate ones closed-form 3x3
+      // inverses (engine/sim/README.md "The human's compliant base"; human_base_test.cpp
+      // checks the base against LinearBushing).
       Eigen::Isometry3d X_WB = spec.X_WH;
       X_WB.translation() += spec.X_WH.linear() * m.p_HB;
       const SimTK::Transform X_GB = robot::internal::ToTransform(X_WB);
