@@ -484,8 +484,9 @@ int BenchFriction() {
       {"stiction_30", "stiction, ratio 30", {{"friction_model", "stiction"}, {"stiction_ratio", "30"}}},
   };
   std::printf("benchmark friction: the shipped scripts under each friction model (the default\n");
-  std::printf("integrator, RungeKutta3, at accuracy 1e-3); peak and steady (last 0.5 s) contact force against the regularized\n");
-  std::printf("run at v_slip 1e-4, the nearest to Coulomb's law; one run each\n\n");
+  std::printf("integrator, RungeKutta3, at accuracy 1e-3); peak and steady (last 0.5 s) contact\n");
+  std::printf("force against the regularized run at v_slip 1e-4, the nearest to Coulomb's law;\n");
+  std::printf("one run each\n\n");
   std::printf("%-36s %-38s %7s %9s %8s %9s %8s %8s\n", "scene", "friction", "RTF", "peak N", "dev %",
               "steady N", "dev %", "steps");
   std::vector<std::string> keys;

@@ -80,8 +80,8 @@ struct Simulation::Impl {
   int64_t log_every_steps = 1;
   CsvLog log;
   report::IsoMonitor iso;  // one entry per body part
-  // What it samples: (body part or human segment geometry, body area or "").
-  // The ISO monitor's entries: body part, body area ("" for a part without areas), index.
+  // What it samples: the body part or human segment geometry, the body area ("" for a part
+  // without areas), and the monitor's index of that entry.
   struct IsoEntry {
     std::string part, area;
     int entry;

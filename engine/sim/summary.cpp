@@ -119,13 +119,14 @@ void WriteSummary(const Simulation& sim) {
   j["wall_time_s"] = sim.wall_time();
   j["rtf"] = sim.wall_time() > 0 ? sim.time() / sim.wall_time() : 0.0;
   j["render_s"] = sim.render_seconds();
+  const Simulation::IntegratorWork work = sim.integrator_work();
   j["integrator"] = {{"method", o.integrator},
                      {"accuracy", o.accuracy},
                      {"max_step", o.max_step > 0 ? o.max_step : o.dt},
                      {"steps", sim.integrator_steps()},
-                     {"attempted", sim.integrator_work().attempted},
-                     {"error_test_failures", sim.integrator_work().error_test_failures},
-                     {"realizations", sim.integrator_work().realizations}};
+                     {"attempted", work.attempted},
+                     {"error_test_failures", work.error_test_failures},
+                     {"realizations", work.realizations}};
   if (o.integrator == "fixed") j["integrator"]["substeps"] = static_cast<int64_t>(o.substeps);
   if (sim.has_robot()) {
     const robot::Robot& r = sim.robot();
