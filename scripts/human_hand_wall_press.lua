@@ -3,21 +3,26 @@
 -- forward and the wrist bent so the back of the fingers leans on the wall; the flexible Panda,
 -- under joint impedance control, moves the same way and presses the palm. The hand swings at
 -- the wrist, the palm is clamped between the flange and the wall.
---   clampsim run scripts/human_hand_wall_press.lua [--set duration=3]
+--   clampsim run scripts/human_hand_wall_press.lua [--set duration=3] [--set compliant_base=true]
 -- summary.json results: peak_hand_force_N (palm and fingers, from the robot), wrist_turn_rad.
 local duration = clampsim.param("duration", 3)
+-- The person's trunk is held (fixed_joints "base"): the press moves his arm, not his stance.
+-- compliant_base = true stands him on the compliant base instead (the peak moves by about 1%).
+local compliant_base = clampsim.param("compliant_base", false)
 local sim = clampsim.new{ duration = duration }
 local panda = sim:robot("robots/panda/panda.urdf")
 sim:environment("environments/wall.lua")
 -- Facing +y (yaw pi/2), beside the robot: the right arm reaches forward (+y) across the
 -- robot's path, its back of the hand toward the wall (+x), the palm toward the robot. The
 -- person stands 0.5 m lower than the robot's base (the wall's scene has no floor).
+local fixed_joints = { "neck", "shoulder_l", "elbow_l", "wrist_l", "hip_r", "hip_l", "knee_r",
+                       "knee_l" }
+if not compliant_base then table.insert(fixed_joints, 1, "base") end
 local human = sim:human{ sex = "male", percentile = 50, position = { 0.211, -0.574, -0.46 },
                          yaw = math.pi / 2,
                          joints = { shoulder_r_flexion = 0.9, wrist_r_flexion = -0.25 },
                          -- Only the pressed arm moves: the other joints are held (a faster run).
-                         fixed_joints = { "neck", "shoulder_l", "elbow_l", "wrist_l", "hip_r",
-                                          "hip_l", "knee_r", "knee_l" } }
+                         fixed_joints = fixed_joints }
 sim:zones_from_human(human, { segments = { "hand_r", "forearm_r" } })
 local home = { 0, -math.pi / 4, 0, -3 * math.pi / 4, 0, math.pi / 2, math.pi / 4 }
 panda:set_q(home)

@@ -389,8 +389,9 @@ void PrintCaseKeys(const std::vector<ContactCase>& cases, const std::vector<Case
 }
 
 // The hand-against-wall press of hand_wall_press.lua with the anthropometric human's right
-// hand (palm and fingers, an articulated arm on the compliant base) instead of the box hand:
-// the cost of a human in a contact scene (`rtf_human` beside `rtf_contact`).
+// hand (palm and fingers, an articulated arm, the trunk held as the script holds it) instead of
+// the box hand: the cost of a human in a contact scene (`rtf_human` beside `rtf_contact`; the
+// same on the compliant base: `rtf_human_compliant_base`).
 ContactCase HumanHandCase() {
   return {"human", "human's hand pressed into the wall", "scripts/human_hand_wall_press.lua",
           {}, "", "contact.hand_r.force"};
@@ -419,6 +420,8 @@ int BenchContact() {
        {{"integrator", "rkm"}}, "", "contact.hand.force"},
       {"abdomen_rkm", "abdominal box pressed into the wall, rkm", "scripts/abdomen_wall_press.lua",
        {{"integrator", "rkm"}}, "", "contact.abdomen.force"},
+      {"human_compliant_base", "human's hand, on the compliant base", "scripts/human_hand_wall_press.lua",
+       {{"compliant_base", "true"}}, "", "contact.hand_r.force"},
   };
   std::vector<CaseResult> results;
   RunCases(cases, tmp, 3, &results);
@@ -447,6 +450,7 @@ int BenchContact() {
   std::printf("contact_slowdown: %.2f\n", Median(results[3].rtf) / Median(results[0].rtf));
   std::printf("se2_speedup_contact: %.2f\n", Median(results[4].rtf) / Median(results[0].rtf));
   std::printf("human_slowdown: %.2f\n", Median(results[0].rtf) / Median(results[5].rtf));
+  std::printf("human_slowdown_compliant_base: %.2f\n", Median(results[0].rtf) / Median(results[8].rtf));
   std::printf("rk3_speedup_vs_rkm_contact: %.2f\n", Median(results[0].rtf) / Median(results[6].rtf));
   std::printf("rk3_speedup_vs_rkm_abdomen: %.2f\n", Median(results[1].rtf) / Median(results[7].rtf));
   if (mujoco_run.available) {
@@ -457,8 +461,9 @@ int BenchContact() {
 }
 
 // The friction models on the contact scenes (engine/contact/README.md "Friction"): regularized
-// Coulomb at v_slip 1e-4, 1e-3 and 0.01, and elastic stiction at stiction_ratio 1, 10 (the
-// default) and 30, each as `--set` on the shipped script. Regularized friction tends to
+// Coulomb at v_slip 1e-4, 1e-3 and 0.01, and elastic stiction with the tissue pairs at
+// tissue_stiction_ratio 2/3 (the default), 10 and 30 (the link-wall pairs stay at stiction_ratio
+// 10), each as `--set` on the shipped script. Regularized friction tends to
 // Coulomb's as v_slip falls, so the v_slip 1e-4 run is the reference the others' peak and steady
 // contact force are compared with. One run each: the steps and forces are physics, the RTF
 // indicative.
@@ -479,9 +484,9 @@ int BenchFriction() {
       {"reg_1e-4", "regularized, v_slip 1e-4 (reference)", {{"friction_model", "regularized"}, {"v_slip", "1e-4"}}},
       {"reg_1e-3", "regularized, v_slip 1e-3", {{"friction_model", "regularized"}, {"v_slip", "1e-3"}}},
       {"reg_1e-2", "regularized, v_slip 0.01", {{"friction_model", "regularized"}, {"v_slip", "1e-2"}}},
-      {"stiction_1", "stiction, ratio 1", {{"friction_model", "stiction"}, {"stiction_ratio", "1"}}},
-      {"stiction", "stiction, ratio 10 (default)", {{"friction_model", "stiction"}}},
-      {"stiction_30", "stiction, ratio 30", {{"friction_model", "stiction"}, {"stiction_ratio", "30"}}},
+      {"stiction", "stiction, tissue ratio 2/3 (default)", {{"friction_model", "stiction"}}},
+      {"stiction_10", "stiction, tissue ratio 10", {{"friction_model", "stiction"}, {"tissue_stiction_ratio", "10"}}},
+      {"stiction_30", "stiction, tissue ratio 30", {{"friction_model", "stiction"}, {"tissue_stiction_ratio", "30"}}},
   };
   std::printf("benchmark friction: the shipped scripts under each friction model (the default\n");
   std::printf("integrator, RungeKutta3, at accuracy 1e-3); peak and steady (last 0.5 s) contact\n");
@@ -511,9 +516,9 @@ int BenchFriction() {
       key("peak_dev_pct_" + scene.key + "_" + models[m].key, a.peak_err_pct);
       key("steady_dev_pct_" + scene.key + "_" + models[m].key, a.steady_err_pct);
     }
-    // The default (stiction, 3) against the old default (regularized 0.01, 1).
-    key("steps_ratio_" + scene.key, static_cast<double>(steps[2]) / steps[4]);
-    key("rtf_ratio_" + scene.key, rtf[4] / rtf[2]);
+    // The default (stiction, 3) against the old default (regularized 0.01, 2).
+    key("steps_ratio_" + scene.key, static_cast<double>(steps[2]) / steps[3]);
+    key("rtf_ratio_" + scene.key, rtf[3] / rtf[2]);
   }
   fs::remove_all(tmp);
   std::printf("\n(steps_ratio, rtf_ratio: the old default, regularized at v_slip 0.01, over stiction)\n");

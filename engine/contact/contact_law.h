@@ -46,13 +46,13 @@ Eigen::Vector3d CalcStictionForce(double mu, double f_n, const Eigen::Vector3d& 
 // so that the stiction spring is damped at the normal contact's damping ratio (c_t / c_n =
 // sqrt(k_t / k_n), as the Hertz-Mindlin law of discrete-element codes damps both directions
 // with one restitution coefficient, e.g. LIGGGHTS' gamma_t / gamma_n = sqrt(S_t / S_n)). A
-// stuck contact slips after a stretch of mu d / (n ratio). The ratio is a penalty, not a tissue
-// property: an elastic contact's tangential stiffness is of the normal one's order (Mindlin:
-// 2(1 - nu) / (2 - nu), about 0.7-1), but at ratio 1 the stretch before slip (half the depth at
-// mu = 0.5) visibly changes the forces of a clamp; at 10 the tangential modes are about 3x
-// faster than the normal ones, which explicit integrators still resolve at the control period,
-// except on a light segment held at a long lever (the human's hand about its wrist:
-// engine/contact/README.md "Friction" has the measurements).
+// stuck contact slips after a stretch of mu d / (n ratio). Where tissue touches (a body part or
+// a human segment) the ratio is the tissue's own: an elastic contact on an incompressible solid
+// has tangential over normal stiffness 2(1 - nu) / (2 - nu) = 2/3 at nu = 0.5 (Mindlin 1949;
+// Johnson, Contact Mechanics, 1985, Sec. 7.2), so skin shears by about the depth before it
+// slips. Between two hard bodies (a link on the wall) the ratio is a penalty, 10, so that the
+// stuck contact barely creeps (ContactOptions; engine/contact/README.md "Friction" has the
+// measurements of both).
 // A light contact slips no sooner than after `min_stretch` (m, 0: no floor): where
 // mu d / (n ratio) is shorter, the ratio falls to mu d / (n min_stretch) in both gains, so
 // k_t = mu k d^n / min_stretch (the elastic Coulomb limit over the stretch). Real contacts

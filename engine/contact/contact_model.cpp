@@ -57,6 +57,7 @@ struct ContactModel::Impl {
     SimTK::MobilizedBodyIndex body;  // Ground for static geoms
     SimTK::Transform X_BG;
     bool moving;
+    bool tissue;  // a body part's geom: its pairs stick at tissue_stiction_ratio
     // The geom's materials: one (robot, environment, a body part without areas) or one per
     // body area, at slots [first_slot, first_slot + areas.size()) of `materials`.
     int first_slot = 0;
@@ -120,6 +121,7 @@ struct ContactModel::Impl {
     g.body = body;
     g.X_BG = X_BG;
     g.moving = moving;
+    g.tissue = group == kBodyPartGroup;
     g.first_slot = static_cast<int>(materials.size());
     if (compound >= 0) {
       if (compound >= static_cast<int>(compound_unit.size())) compound_unit.resize(compound + 1, -1);
@@ -234,8 +236,9 @@ struct ContactModel::Impl {
       Eigen::Vector3d f_t;
       if (options.friction_model == FrictionModel::kStiction) {
         double c_t = 0;
-        CalcStictionGains(m, patch.depth, options.stiction_ratio, options.stiction_min_stretch,
-                          &e.k_t, &c_t);
+        const double ratio =
+            a.tissue || b.tissue ? options.tissue_stiction_ratio : options.stiction_ratio;
+        CalcStictionGains(m, patch.depth, ratio, options.stiction_min_stretch, &e.k_t, &c_t);
         if (const Anchor* anchor = FindAnchor(e.key)) {
           const Eigen::Vector3d s_W = ToEigen(X_WA * anchor->a_A - X_WB * anchor->a_B);
           e.s_t = s_W - s_W.dot(patch.n_W) * patch.n_W;
@@ -350,6 +353,8 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
   if (!(options.v_slip > 0)) throw Error("contact: v_slip must be > 0 m/s");
   if (!(options.stiction_ratio > 0) || !std::isfinite(options.stiction_ratio))
     throw Error("contact: stiction_ratio must be a finite number > 0");
+  if (!(options.tissue_stiction_ratio > 0) || !std::isfinite(options.tissue_stiction_ratio))
+    throw Error("contact: tissue_stiction_ratio must be a finite number > 0");
   if (!(options.stiction_min_stretch >= 0) || !std::isfinite(options.stiction_min_stretch))
     throw Error("contact: stiction_min_stretch must be a finite number >= 0 (m)");
   im.world.SetBroadPhaseMargin(options.broad_phase_margin);

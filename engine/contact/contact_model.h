@@ -86,8 +86,13 @@ struct ContactOptions {
   // smaller steps.
   double v_slip = 1e-2;
   FrictionModel friction_model = FrictionModel::kStiction;
-  // Stiction's tangential stiffness over the normal law's (contact_law.h CalcStictionGains).
+  // Stiction's tangential stiffness over the normal law's (contact_law.h CalcStictionGains) for
+  // a pair of two hard bodies (a robot link, an environment part): a penalty, so that a stuck
+  // contact barely creeps before it slips.
   double stiction_ratio = 10;
+  // The same for a pair with a body part or a human segment (tissue): the elastic ratio of an
+  // incompressible solid, 2 (1 - nu) / (2 - nu) at nu = 0.5 (Mindlin; contact_law.h).
+  double tissue_stiction_ratio = 2.0 / 3.0;
   // The shortest stretch before a stuck contact slips, m (CalcStictionGains; 0: none).
   // Assumption: no contact slips before 10 um of presliding displacement, a fiftieth of the
   // skin's ridge spacing (about 0.5 mm) and far below the millimetre depths of a clamp.

@@ -625,13 +625,17 @@ HumanModel BuildHuman(const Anthropometry& t, const HumanOptions& o) {
   for (const auto& [name, angle] : o.joints) set_rest(name, angle, "sim:human joints");
 
   for (const std::string& name : o.fixed_joints) {
+    if (name == "base") {
+      h.base_fixed = true;
+      continue;
+    }
     bool found = false;
     for (Segment& s : h.segments) {
       if (s.joint != name) continue;
       s.fixed = found = true;
     }
     if (!found) {
-      std::vector<std::string> valid;
+      std::vector<std::string> valid = {"base"};
       for (const Segment& s : h.segments)
         if (!s.joint.empty()) valid.push_back(s.joint);
       throw Error("sim:human fixed_joints: no joint '" + name + "' (valid: " + Join(valid) + ")");

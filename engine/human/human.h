@@ -63,7 +63,8 @@ struct HumanOptions {
   // Coordinate rest angles over the posture's, rad (anatomical signs, see README.md).
   std::map<std::string, double> joints;
   // Joints held rigid at their rest angles ("knee_r", "neck", ...): the segment beyond one is
-  // part of its parent's body (fewer bodies: a faster simulation).
+  // part of its parent's body (fewer bodies: a faster simulation). "base" holds the trunk at
+  // its rest pose: no compliant base.
   std::vector<std::string> fixed_joints;
 };
 
@@ -119,6 +120,7 @@ struct HumanModel {
   // on the floor below the pelvis: its height for the posture.
   Eigen::Vector3d p_HB = Eigen::Vector3d::Zero();
   double base_stiffness = 0, base_damping = 0, base_rot_stiffness = 0, base_rot_damping = 0;
+  bool base_fixed = false;  // fixed_joints "base": the trunk held rigid at its rest pose
 
   int FindSegment(const std::string& name) const;  // -1 if none
   // All coordinate names, in segment order.

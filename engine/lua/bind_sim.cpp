@@ -185,11 +185,12 @@ int l_robot(lua_State* L) {
                   "' is unknown (known: stiction, regularized)");
     const bool stiction = contact_options.friction_model == contact::FrictionModel::kStiction;
     const double kHuge = std::numeric_limits<double>::max();
-    // v_slip and stiction_ratio must be > 0; a broad-phase margin or a stiction_min_stretch of 0
+    // v_slip and the stiction ratios must be > 0; a broad-phase margin or a stiction_min_stretch of 0
     // switches it off.
     for (const auto& [key, value, applies, lo_open] :
          {std::tuple{"v_slip", &contact_options.v_slip, !stiction, true},
           std::tuple{"stiction_ratio", &contact_options.stiction_ratio, stiction, true},
+          std::tuple{"tissue_stiction_ratio", &contact_options.tissue_stiction_ratio, stiction, true},
           std::tuple{"stiction_min_stretch", &contact_options.stiction_min_stretch, stiction, false},
           std::tuple{"broad_phase_margin", &contact_options.broad_phase_margin, true, false}}) {
       const bool given = (has_contact && HasField(L, contact_table, key)) || context.sets.count(key);
@@ -206,7 +207,7 @@ int l_robot(lua_State* L) {
       contact_options.robot_material =
           ReadMaterial(L, contact_table, ctx + " contact",
                        {"v_slip", "exclude", "friction_model", "stiction_ratio",
-                        "stiction_min_stretch", "broad_phase_margin"},
+                        "tissue_stiction_ratio", "stiction_min_stretch", "broad_phase_margin"},
                        contact_options.robot_material);
       if (lua_getfield(L, -1, "exclude") == LUA_TTABLE) {
         for (int i = 1; i <= static_cast<int>(lua_rawlen(L, -1)); ++i) {

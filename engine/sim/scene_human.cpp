@@ -71,6 +71,7 @@ struct SceneAssembly::HumanJoints {
   // Ground, the angles on the trunk's Gimbal mobilizer on the carrier (see AddHuman).
   struct Base {
     SimTK::MobilizedBodyIndex carrier, body;  // body: the trunk
+    bool fixed = false;  // fixed_joints "base": the trunk welded, no coordinates
     SimTK::Vec6 K, C;  // N m/rad and N m s/rad for the angles, N/m and N s/m for the offset
     int qi[6] = {-1, -1, -1, -1, -1, -1};  // the coordinates' entries in the State's q and u,
     int ui[6] = {-1, -1, -1, -1, -1, -1};  // set once realized
@@ -103,7 +104,8 @@ class HumanForceElement final : public SimTK::Force::Custom::Implementation {
     const SimTK::Vector& us = s.getU();
     // The base: f_i = -(K_i q_i + C_i qdot_i) on each bushing coordinate (see AddHuman).
     const SceneAssembly::HumanJoints::Base& b = data_->base;
-    for (int i = 0; i < 6; ++i) mobility_forces[b.ui[i]] -= b.K[i] * qs[b.qi[i]] + b.C[i] * us[b.ui[i]];
+    for (int i = 0; i < 6 && !b.fixed; ++i)
+      mobility_forces[b.ui[i]] -= b.K[i] * qs[b.qi[i]] + b.C[i] * us[b.ui[i]];
     for (const auto& j : data_->joints) {
       const double q = qs[j.qi], u = us[j.ui];
       mobility_forces[j.ui] += -j.K * (q - j.q0) - j.D * u + StopTorque(j, q, u);
@@ -113,7 +115,7 @@ class HumanForceElement final : public SimTK::Force::Custom::Implementation {
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
     double pe = 0;
     const SceneAssembly::HumanJoints::Base& b = data_->base;
-    for (int i = 0; i < 6; ++i) pe += 0.5 * b.K[i] * s.getQ()[b.qi[i]] * s.getQ()[b.qi[i]];
+    for (int i = 0; i < 6 && !b.fixed; ++i) pe += 0.5 * b.K[i] * s.getQ()[b.qi[i]] * s.getQ()[b.qi[i]];
     for (const auto& j : data_->joints) {
       const double q = s.getQ()[j.qi];
       pe += 0.5 * j.K * (q - j.q0) * (q - j.q0);
@@ -223,6 +225,14 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
       Eigen::Isometry3d X_WB = spec.X_WH;
       X_WB.translation() += spec.X_WH.linear() * m.p_HB;
       const SimTK::Transform X_GB = robot::internal::ToTransform(X_WB);
+      joints->base.fixed = m.base_fixed;
+      if (m.base_fixed) {  // fixed_joints "base": the trunk welded at its rest frame
+        mobod = SimTK::MobilizedBody::Weld(matter_.updGround(), X_GB, body, SimTK::Transform());
+        joints->base.body = joints->base.carrier = mobod.getMobilizedBodyIndex();
+        gravity_.setDefaultBodyIsExcluded(mobod, true);
+        hb.bodies.push_back(mobod);
+        continue;
+      }
       SimTK::MobilizedBody::Translation carrier(matter_.updGround(), X_GB, SimTK::Body::Massless(),
                                                 SimTK::Transform());
       joints->base.carrier = carrier.getMobilizedBodyIndex();
@@ -280,6 +290,13 @@ void SceneAssembly::SetHumanRestState(SimTK::State* s) const {
   // frame (q = 0, the mobilizer's default); the model is realized, so each coordinate's place
   // in the State is known now.
   HumanJoints::Base& base = human_joints_->base;
+  for (auto& j : human_joints_->joints) {
+    const SimTK::MobilizedBody& b = matter_.getMobilizedBody(j.body);
+    b.setOneQ(*s, j.k, j.q0);
+    j.qi = b.getFirstQIndex(*s) + j.k;
+    j.ui = b.getFirstUIndex(*s) + j.k;
+  }
+  if (base.fixed) return;
   const SimTK::MobilizedBody& trunk = matter_.getMobilizedBody(base.body);
   const SimTK::MobilizedBody& carrier = matter_.getMobilizedBody(base.carrier);
   trunk.setQToFitTransform(*s, SimTK::Transform());
@@ -289,12 +306,6 @@ void SceneAssembly::SetHumanRestState(SimTK::State* s) const {
     base.ui[i] = trunk.getFirstUIndex(*s) + i;
     base.qi[3 + i] = carrier.getFirstQIndex(*s) + i;
     base.ui[3 + i] = carrier.getFirstUIndex(*s) + i;
-  }
-  for (auto& j : human_joints_->joints) {
-    const SimTK::MobilizedBody& b = matter_.getMobilizedBody(j.body);
-    b.setOneQ(*s, j.k, j.q0);
-    j.qi = b.getFirstQIndex(*s) + j.k;
-    j.ui = b.getFirstUIndex(*s) + j.k;
   }
 }
 

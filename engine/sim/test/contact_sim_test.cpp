@@ -230,6 +230,64 @@ TEST(ContactSimTest, LightStictionStretchesToItsFloor) {
   std::printf("stretch at rest: %.4g m with the floor, %.4g m without\n", with_floor, without);
 }
 
+// The stretch at rest of the block on a plane tilted by a = 0.5 atan(mu) (as above, no floor on
+// the stretch before slip): on the environment's floor (a hard pair) or on a fixed tissue slab
+// (a body part with the hand region's faces, 2 k_eff = 1.5e5 N/m), at the given ratios.
+double RestingStretch(bool on_tissue, double hard_ratio, double tissue_ratio) {
+  const double mu = 0.5, a = 0.5 * std::atan(mu);
+  SimulationOptions options;
+  options.duration = 1.0;
+  options.gravity_W = 9.81 * Eigen::Vector3d(std::sin(a), 0, -std::cos(a));
+  Simulation sim(options);
+  sim.AddRobot(robot::LoadUrdf(BlockUrdf()), NoDrive(2), Rigid());
+  contact::ContactOptions contact_options = RigidCovers();
+  contact_options.robot_material.friction = mu;
+  contact_options.stiction_min_stretch = 0;
+  contact_options.stiction_ratio = hard_ratio;
+  contact_options.tissue_stiction_ratio = tissue_ratio;
+  sim.SetContactOptions(contact_options);
+  double k = 1e5;
+  if (on_tissue) {
+    BodyPartSpec slab;
+    slab.name = "slab";
+    slab.item.name = "slab";
+    slab.item.region = "hands_and_fingers";
+    slab.item.shape = contact::Shape::Box(1, 1, 0.1);
+    slab.region.name = "hands_and_fingers";
+    slab.region.F_qs = 140;
+    slab.region.k_eff = 75e3;
+    slab.region.m_eff = 0.6;
+    slab.fixed = true;
+    slab.friction = mu;
+    slab.X_WP.translation() << 0, 0, -0.05;  // top face at z = 0
+    sim.AddBodyPart(slab);
+    k = 2 * 75e3;
+  } else {
+    sim.AddEnvironmentPart(Floor(1e5, 1.0, mu));
+  }
+  Eigen::VectorXd q(2);
+  q << 0, 0.025 - 9.81 * std::cos(a) / k;
+  sim.SetConfiguration(q, Eigen::VectorXd::Zero(2), false);
+  sim.Run();
+  return sim.q()(0);
+}
+
+// Tests that a pair with tissue sticks at tissue_stiction_ratio and a pair of two hard bodies
+// at stiction_ratio: the stretch at rest, m g sin(a) / (ratio k), scales with the ratio of its
+// own pair and not with the other.
+TEST(ContactSimTest, TissuePairsStickAtTheTissueRatio) {
+  const double tissue = RestingStretch(true, 10, 2.0 / 3.0);
+  const double mu = 0.5, a = 0.5 * std::atan(mu);
+  const double k = 1 / (1 / 1.5e5 + 1 / 1e12);
+  EXPECT_NEAR(tissue / (9.81 * std::sin(a) / (2.0 / 3.0 * k)), 1.0, 0.02);
+  EXPECT_NEAR(tissue / RestingStretch(true, 10, 10), 15.0, 0.15);
+  EXPECT_EQ(tissue, RestingStretch(true, 30, 2.0 / 3.0));  // the hard ratio does not enter
+  const double hard = RestingStretch(false, 10, 2.0 / 3.0);
+  EXPECT_NEAR(hard / RestingStretch(false, 30, 2.0 / 3.0), 3.0, 0.03);
+  EXPECT_EQ(hard, RestingStretch(false, 10, 10));  // nor the tissue ratio on the floor
+  std::printf("stretch at rest: %.4g m on tissue, %.4g m on the floor\n", tissue, hard);
+}
+
 // Tests that environment parts are validated and named.
 TEST(ContactSimTest, BadEnvironmentIsNamed) {
   Simulation sim(SimulationOptions{});

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/error.h"
 #include "sim/scene_assembly.h"
 #include "sim/test/human_test_support.h"
 
@@ -291,6 +292,49 @@ TEST(HumanBaseTest, PushedBaseHoldsItsDeflectionAndReturnsToRest) {
   for (int i = 0; i < 6; ++i) {
     EXPECT_LT(std::abs(q_end[i]), 1e-6) << "q " << i;
     EXPECT_LT(std::abs(u_end[i]), 1e-5) << "u " << i;
+  }
+}
+
+// Tests that fixed_joints "base" welds the trunk at the compliant base's rest frame: the same
+// trunk pose at rest, six coordinates fewer, and a 100 N push on the trunk for 0.5 s moves
+// nothing, where the compliant base deflects by F / k.
+TEST(HumanBaseTest, HeldBaseKeepsTheTrunkAtItsRestFrame) {
+  const HumanSpec compliant = Person();
+  HumanSpec held = compliant;
+  human::HumanOptions options;
+  options.fixed_joints = {"base"};
+  held.model = test::MakePerson(options, compliant.X_WH).model;
+  ASSERT_TRUE(held.model.base_fixed);
+  SceneAssembly free_scene(kGravity_W), held_scene(kGravity_W);
+  free_scene.AddHuman(compliant);
+  free_scene.Build();
+  held_scene.AddHuman(held);
+  held_scene.Build();
+  EXPECT_EQ(held_scene.default_state().getNQ() + 6, free_scene.default_state().getNQ());
+  EXPECT_EQ(held_scene.default_state().getNU() + 6, free_scene.default_state().getNU());
+  const int trunk = held_scene.FindHumanSegment("trunk");
+  auto trunk_pose = [&](const SceneAssembly& scene, const SimTK::State& s) {
+    scene.system().realize(s, SimTK::Stage::Position);
+    return scene.HumanSegmentPose(s, trunk);
+  };
+  const Eigen::Isometry3d X_rest = trunk_pose(free_scene, free_scene.default_state());
+  EXPECT_TRUE(trunk_pose(held_scene, held_scene.default_state()).isApprox(X_rest, 1e-12));
+  held_scene.AddHumanForce(trunk, Eigen::Vector3d::Zero(), Eigen::Vector3d(60, -80, 0));
+  SimTK::State s = held_scene.default_state();
+  s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+  SimTK::RungeKuttaMersonIntegrator integ(held_scene.system());
+  integ.setAccuracy(1e-8);
+  integ.initialize(s);
+  integ.stepTo(0.5);
+  EXPECT_TRUE(trunk_pose(held_scene, integ.getState()).isApprox(X_rest, 1e-12));
+  try {
+    human::HumanOptions bad;
+    bad.fixed_joints = {"pelvis"};
+    test::MakePerson(bad, compliant.X_WH);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no joint 'pelvis' (valid: 'base', 'neck'"), std::string::npos)
+        << e.what();
   }
 }
 
