@@ -423,5 +423,48 @@ TEST(HumanSimTest, FootContactIsReportedOnItsOwnArea) {
   EXPECT_NE(report::FormatTable(r).find("foot*"), std::string::npos) << report::FormatTable(r);
 }
 
+// Tests that geometries on a body welded to Ground keep their pose when the rest of the scene
+// moves: with every joint and the base held, the whole person is one welded body, posed once by
+// the contact model. The pad pressed into the foot reports the depth its own position sets, at
+// each of two configurations, as on the same person on the compliant base at rest.
+TEST(HumanSimTest, HeldPersonsContactsFollowTheMovingPad) {
+  auto foot_depths = [](bool held) {
+    human::HumanOptions o;
+    const HumanSpec any = test::MakePerson(o, Eigen::Isometry3d::Identity());
+    if (held) {
+      o.fixed_joints = {"base"};
+      for (const human::Segment& seg : any.model.segments)
+        if (seg.parent >= 0) o.fixed_joints.push_back(seg.joint);
+    }
+    const HumanSpec person = test::MakePerson(o, Eigen::Isometry3d(Eigen::Translation3d(-1.5, 0, 0)));
+    SimulationOptions options;
+    options.gravity_W.setZero();
+    Simulation sim(options);
+    const int i_shank = person.model.FindSegment("shank_r");
+    const human::SegmentGeometry* foot = nullptr;
+    for (const auto& g : person.model.segments[i_shank].geometries) if (g.name == "foot_r") foot = &g;
+    EXPECT_NE(foot, nullptr);
+    const Eigen::Isometry3d X_WG = person.X_WH * human::RestPoses(person.model)[i_shank] * foot->X_SG;
+    AddPadFacing(&sim, X_WG * Eigen::Vector3d(foot->shape.size.x() / 2, 0, 0), X_WG.linear().col(0),
+                 X_WG.linear().col(1), 0);
+    sim.AddHuman(person);
+    std::vector<double> depths;
+    for (const double q : {0.006, 0.009, 0.0065}) {  // the pad's face 5 mm off at q = 0
+      sim.SetConfiguration(Eigen::VectorXd::Constant(1, q), Eigen::VectorXd::Zero(1), false);
+      double depth = 0;
+      for (const contact::PairReport& r : sim.Contacts())
+        if (r.link == "pad" && r.part == "foot_r") depth = r.depth;
+      depths.push_back(depth);
+    }
+    return depths;
+  };
+  const std::vector<double> held = foot_depths(true), compliant = foot_depths(false);
+  const double expected[] = {0.001, 0.004, 0.0015};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(held[i], expected[i], 1e-9) << i;
+    EXPECT_NEAR(held[i], compliant[i], 1e-12) << i;
+  }
+}
+
 }  // namespace
 }  // namespace clampsim::sim
