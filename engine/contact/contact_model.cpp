@@ -102,9 +102,6 @@ struct ContactModel::Impl {
   // Scratch of Evaluate, grown once to the scene's size: the force path does not allocate.
   mutable std::vector<ContactPatch> patches;
   mutable std::vector<Evaluated> evaluated;
-  // Per geom: its body is welded to Ground (no coordinates on the way down, e.g. a robot's base
-  // link or a person whose base is held), so its pose never changes: posed once (CollidePatches).
-  mutable std::vector<char> pose_fixed;
   // The configuration `patches` were collided at (CollidePatches).
   mutable bool patches_valid = false;
   mutable double patches_t = 0;
@@ -175,18 +172,9 @@ struct ContactModel::Impl {
     // A body's geoms are added one after another: read its pose (a cache access) once.
     SimTK::MobilizedBodyIndex last;
     const SimTK::Transform* X_WB = nullptr;
-    const bool first = pose_fixed.empty();
-    if (first) pose_fixed.assign(geoms.size(), 0);
     for (size_t id = 0; id < geoms.size(); ++id) {
       const Geom& g = geoms[id];
-      if (!g.moving || (pose_fixed[id] && !first)) continue;
-      if (first) {
-        bool welded = true;
-        for (const SimTK::MobilizedBody* b = &matter->getMobilizedBody(g.body); !b->isGround() && welded;
-             b = &b->getParentMobilizedBody())
-          welded = b->getNumQ(s) == 0 && b->getNumU(s) == 0;
-        pose_fixed[id] = welded;
-      }
+      if (!g.moving) continue;
       if (!X_WB || g.body != last) {
         X_WB = &matter->getMobilizedBody(g.body).getBodyTransform(s);
         last = g.body;

@@ -166,7 +166,11 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
       throw Error(std::string("sim:human: base.") + name + " must be finite and >= 0 (got " +
                   FormatExact(value) + ")");
   const size_t n = m.segments.size();
-  // Bodies: a segment on a fixed joint joins its parent's body at its rest pose.
+  // The base's rest frame, the trunk frame B at rest.
+  Eigen::Isometry3d X_WB = spec.X_WH;
+  X_WB.translation() += spec.X_WH.linear() * m.p_HB;
+  // Bodies: a segment on a fixed joint joins its parent's body at its rest pose; with the base
+  // held (fixed_joints "base") the trunk is Ground itself, at X_WB.
   HumanBodies hb;
   std::vector<int> owner;  // per Simbody body: the segment that moves it
   for (size_t i = 0; i < n; ++i) {
@@ -176,7 +180,7 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
       hb.X_BS.push_back(hb.X_BS[seg.parent] * human::RestJointPose(seg));
     } else {
       hb.body_of.push_back(static_cast<int>(owner.size()));
-      hb.X_BS.push_back(Eigen::Isometry3d::Identity());
+      hb.X_BS.push_back(seg.parent < 0 && m.base_fixed ? X_WB : Eigen::Isometry3d::Identity());
       owner.push_back(static_cast<int>(i));
     }
   }
@@ -222,15 +226,11 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
       // articulated-body pass at every evaluation, two three-coordinate ones closed-form 3x3
       // inverses (engine/sim/README.md "The human's compliant base"; human_base_test.cpp
       // checks the base against LinearBushing).
-      Eigen::Isometry3d X_WB = spec.X_WH;
-      X_WB.translation() += spec.X_WH.linear() * m.p_HB;
       const SimTK::Transform X_GB = robot::internal::ToTransform(X_WB);
       joints->base.fixed = m.base_fixed;
-      if (m.base_fixed) {  // fixed_joints "base": the trunk welded at its rest frame
-        mobod = SimTK::MobilizedBody::Weld(matter_.updGround(), X_GB, body, SimTK::Transform());
-        joints->base.body = joints->base.carrier = mobod.getMobilizedBodyIndex();
-        gravity_.setDefaultBodyIsExcluded(mobod, true);
-        hb.bodies.push_back(mobod);
+      if (m.base_fixed) {  // fixed_joints "base": the trunk and what is fixed to it are Ground's
+        joints->base.body = joints->base.carrier = SimTK::GroundIndex;
+        hb.bodies.push_back(matter_.updGround());
         continue;
       }
       SimTK::MobilizedBody::Translation carrier(matter_.updGround(), X_GB, SimTK::Body::Massless(),

@@ -295,9 +295,9 @@ TEST(HumanBaseTest, PushedBaseHoldsItsDeflectionAndReturnsToRest) {
   }
 }
 
-// Tests that fixed_joints "base" welds the trunk at the compliant base's rest frame: the same
-// trunk pose at rest, six coordinates fewer, and a 100 N push on the trunk for 0.5 s moves
-// nothing, where the compliant base deflects by F / k.
+// Tests that fixed_joints "base" holds the trunk at the compliant base's rest frame (the trunk
+// is part of Ground): the same trunk pose at rest, six coordinates fewer, and a 100 N push on
+// the trunk for 0.5 s moves nothing, where the compliant base deflects by F / k.
 TEST(HumanBaseTest, HeldBaseKeepsTheTrunkAtItsRestFrame) {
   const HumanSpec compliant = Person();
   HumanSpec held = compliant;

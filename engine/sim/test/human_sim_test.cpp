@@ -423,10 +423,10 @@ TEST(HumanSimTest, FootContactIsReportedOnItsOwnArea) {
   EXPECT_NE(report::FormatTable(r).find("foot*"), std::string::npos) << report::FormatTable(r);
 }
 
-// Tests that geometries on a body welded to Ground keep their pose when the rest of the scene
-// moves: with every joint and the base held, the whole person is one welded body, posed once by
-// the contact model. The pad pressed into the foot reports the depth its own position sets, at
-// each of two configurations, as on the same person on the compliant base at rest.
+// Tests that a held person's geometries stay where the person stands while the rest of the
+// scene moves: with every joint and the base held, the whole person is part of Ground (static
+// geometry). The pad pressed into the foot reports the depth its own position sets, at each of
+// three configurations, as on the same person on the compliant base at rest.
 TEST(HumanSimTest, HeldPersonsContactsFollowTheMovingPad) {
   auto foot_depths = [](bool held) {
     human::HumanOptions o;
