@@ -180,7 +180,12 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
       hb.X_BS.push_back(hb.X_BS[seg.parent] * human::RestJointPose(seg));
     } else {
       hb.body_of.push_back(static_cast<int>(owner.size()));
-      hb.X_BS.push_back(seg.parent < 0 && m.base_fixed ? X_WB : Eigen::Isometry3d::Identity());
+      // A moving segment's body frame B is its joint's M frame, the segment frame turned by
+      // R_HF (X_BM = identity: Simbody's cheaper mobilizer code); the trunk's is the trunk's.
+      Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
+      if (seg.parent >= 0) X_BS.linear() = seg.R_HF.transpose();
+      else if (m.base_fixed) X_BS = X_WB;
+      hb.X_BS.push_back(X_BS);
       owner.push_back(static_cast<int>(i));
     }
   }
@@ -249,7 +254,7 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
       X_PJ.translation() = seg.p_PJ;
       const SimTK::Transform X_PF =
           robot::internal::ToTransform(hb.X_BS[seg.parent] * X_PJ) * SimTK::Transform(R, SimTK::Vec3(0));
-      const SimTK::Transform X_BM(R, SimTK::Vec3(0));
+      const SimTK::Transform X_BM;  // B is M (see above)
       switch (seg.joint_type) {
         case human::JointType::kGimbal: mobod = SimTK::MobilizedBody::Gimbal(parent, X_PF, body, X_BM); break;
         case human::JointType::kUniversal: mobod = SimTK::MobilizedBody::Universal(parent, X_PF, body, X_BM); break;
