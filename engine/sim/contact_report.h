@@ -18,6 +18,9 @@ struct PartContact {
   double area = 0;          // sum of the patch areas, m^2
   int count = 0;            // touching pairs
   std::vector<std::string> links;  // the other side of each pair
+
+  void Add(const contact::PairReport& r);  // one more pair in the sums
+  void Clear();                            // no pair (keeps the links' storage)
 };
 
 // `body_area` given: only the pairs on that area of the part (PairReport::body_area).

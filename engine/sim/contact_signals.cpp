@@ -8,18 +8,27 @@
 
 namespace clampsim::sim {
 
+void PartContact::Add(const contact::PairReport& r) {
+  f_W += r.f_C_W;
+  normal_force += r.normal_force;
+  depth = std::max(depth, r.depth);
+  area += r.area;
+  count += 1;
+  links.push_back(r.link);
+}
+
+void PartContact::Clear() {
+  f_W.setZero();
+  normal_force = depth = area = 0;
+  count = 0;
+  links.clear();
+}
+
 PartContact SumPartContacts(const std::vector<contact::PairReport>& pairs, const std::string& part,
                             const std::string* body_area) {
   PartContact c;
-  for (const contact::PairReport& r : pairs) {
-    if (r.part != part || (body_area && r.body_area != *body_area)) continue;
-    c.f_W += r.f_C_W;
-    c.normal_force += r.normal_force;
-    c.depth = std::max(c.depth, r.depth);
-    c.area += r.area;
-    c.count += 1;
-    c.links.push_back(r.link);
-  }
+  for (const contact::PairReport& r : pairs)
+    if (r.part == part && (!body_area || r.body_area == *body_area)) c.Add(r);
   return c;
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <unordered_map>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -87,6 +88,10 @@ struct Simulation::Impl {
     int entry;
   };
   std::vector<IsoEntry> iso_parts;
+  // Per part name: its entries in iso_parts (built at the first sample), and each entry's sum
+  // of the step's contacts (scratch, as SumPartContacts of its part and area).
+  std::unordered_map<std::string, std::vector<int>> iso_entries_of_part;
+  std::vector<PartContact> iso_sums;
   // Queued joint moves of the human, by coordinate (index pair), in order.
   std::map<std::pair<int, int>, std::deque<JointMove>> human_moves;
 
@@ -649,14 +654,28 @@ void Simulation::WriteSamples() {
   if (!im.truth && (!body_parts().empty() || human())) im.truth = MakeClampTruth(*this, im.truth_options);
   if (im.truth) UpdateClampTruth(*this, im.truth.get());
   if (!im.iso.empty()) {
-    for (const Impl::IsoEntry& e : im.iso_parts) {
-      const PartContact c = SumPartContacts(Contacts(), e.part, e.area.empty() ? nullptr : &e.area);
+    // One pass over the contacts: each pair adds to the entries of its part (and area), in the
+    // contacts' order, so each sum is SumPartContacts' bit for bit.
+    if (im.iso_sums.size() != im.iso_parts.size()) {
+      im.iso_sums.assign(im.iso_parts.size(), PartContact{});
+      for (size_t i = 0; i < im.iso_parts.size(); ++i)
+        im.iso_entries_of_part[im.iso_parts[i].part].push_back(static_cast<int>(i));
+    }
+    for (PartContact& c : im.iso_sums) c.Clear();
+    for (const contact::PairReport& r : Contacts()) {
+      const auto it = im.iso_entries_of_part.find(r.part);
+      if (it == im.iso_entries_of_part.end()) continue;
+      for (const int i : it->second)
+        if (im.iso_parts[i].area.empty() || r.body_area == im.iso_parts[i].area) im.iso_sums[i].Add(r);
+    }
+    for (size_t i = 0; i < im.iso_parts.size(); ++i) {
+      const PartContact& c = im.iso_sums[i];
       report::ContactSample s;
       s.t = time();
       s.force = c.f_W.norm();
       s.normal_force = c.normal_force;
       s.area = c.area;
-      im.iso.Sample(e.entry, s, c.links);
+      im.iso.Sample(im.iso_parts[i].entry, s, c.links);
     }
   }
   if (im.log.is_open() && im.step % im.log_every_steps == 0) {
