@@ -391,6 +391,17 @@ TEST(HumanSimTest, HandPressedWithinTheWristsRangeIsNotClamped) {
   EXPECT_TRUE(sim.clamp_truth()->episodes().empty());
 }
 
+// The pad 5 mm off the front of the right foot (the foot box's +x face) at its rest pose.
+void AddPadAtFoot(Simulation* sim, const HumanSpec& person, double push) {
+  const int i_shank = person.model.FindSegment("shank_r");
+  const human::SegmentGeometry* foot = nullptr;
+  for (const auto& g : person.model.segments[i_shank].geometries) if (g.name == "foot_r") foot = &g;
+  ASSERT_NE(foot, nullptr);
+  const Eigen::Isometry3d X_WG = person.X_WH * human::RestPoses(person.model)[i_shank] * foot->X_SG;
+  AddPadFacing(sim, X_WG * Eigen::Vector3d(foot->shape.size.x() / 2, 0, 0), X_WG.linear().col(0),
+               X_WG.linear().col(1), push);
+}
+
 // Tests that the pad pressing the toes' end of the right foot is an ISO/TS 15066 contact on the
 // area "foot", of the lower legs, reported with the note that Table A.2 has no foot and its
 // limits are assumed; the terminal table marks it.
@@ -401,13 +412,7 @@ TEST(HumanSimTest, FootContactIsReportedOnItsOwnArea) {
   options.duration = 0.3;
   options.gravity_W.setZero();
   Simulation sim(options);
-  const int i_shank = person.model.FindSegment("shank_r");
-  const human::SegmentGeometry* foot = nullptr;
-  for (const auto& g : person.model.segments[i_shank].geometries) if (g.name == "foot_r") foot = &g;
-  ASSERT_NE(foot, nullptr);
-  const Eigen::Isometry3d X_WG = person.X_WH * human::RestPoses(person.model)[i_shank] * foot->X_SG;
-  AddPadFacing(&sim, X_WG * Eigen::Vector3d(foot->shape.size.x() / 2, 0, 0), X_WG.linear().col(0),
-               X_WG.linear().col(1), 5);
+  AddPadAtFoot(&sim, person, 5);
   sim.AddHuman(person);
   sim.SetConfiguration(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1), false);
   sim.Run();
@@ -440,13 +445,7 @@ TEST(HumanSimTest, HeldPersonsContactsFollowTheMovingPad) {
     SimulationOptions options;
     options.gravity_W.setZero();
     Simulation sim(options);
-    const int i_shank = person.model.FindSegment("shank_r");
-    const human::SegmentGeometry* foot = nullptr;
-    for (const auto& g : person.model.segments[i_shank].geometries) if (g.name == "foot_r") foot = &g;
-    EXPECT_NE(foot, nullptr);
-    const Eigen::Isometry3d X_WG = person.X_WH * human::RestPoses(person.model)[i_shank] * foot->X_SG;
-    AddPadFacing(&sim, X_WG * Eigen::Vector3d(foot->shape.size.x() / 2, 0, 0), X_WG.linear().col(0),
-                 X_WG.linear().col(1), 0);
+    AddPadAtFoot(&sim, person, 0);
     sim.AddHuman(person);
     std::vector<double> depths;
     for (const double q : {0.006, 0.009, 0.0065}) {  // the pad's face 5 mm off at q = 0
