@@ -193,14 +193,14 @@ struct ContactModel::Impl {
   }
 
   // (q, u) => patches => forces, for every checked pair of groups; the result lives in
-  // `evaluated` until the next call.
-  const std::vector<Evaluated>& Evaluate(const SimTK::State& s) const {
+  // `evaluated` until the next call. Pairs of two fixed geoms only with `fixed_pairs`.
+  const std::vector<Evaluated>& Evaluate(const SimTK::State& s, bool fixed_pairs = false) const {
     CollidePatches(s);
     evaluated.clear();
     for (const ContactPatch& patch : patches) {
       const Geom& a = geoms[patch.geom_a];
       const Geom& b = geoms[patch.geom_b];
-      if (!a.moving && !b.moving) continue;  // e.g. a fixed body part on the wall
+      if (!a.moving && !b.moving && !fixed_pairs) continue;  // e.g. a fixed body part on the wall
       const SimTK::MobilizedBody& body_a = matter->getMobilizedBody(a.body);
       const SimTK::MobilizedBody& body_b = matter->getMobilizedBody(b.body);
       const SimTK::Vec3 p_W = ToVec3(patch.p_WC);
@@ -429,9 +429,9 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
 
 ContactModel::~ContactModel() = default;
 
-std::vector<PairReport> ContactModel::CalcContacts(const SimTK::State& state) const {
+std::vector<PairReport> ContactModel::CalcContacts(const SimTK::State& state, bool fixed_pairs) const {
   std::vector<PairReport> out;
-  for (const auto& e : impl_->Evaluate(state)) out.push_back(impl_->Report(e));
+  for (const auto& e : impl_->Evaluate(state, fixed_pairs)) out.push_back(impl_->Report(e));
   return out;
 }
 

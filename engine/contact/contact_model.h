@@ -115,8 +115,10 @@ class ContactModel {
   ContactModel(const ContactModel&) = delete;
   ContactModel& operator=(const ContactModel&) = delete;
 
-  // Every touching pair at a state realized to Velocity, in a deterministic order.
-  std::vector<PairReport> CalcContacts(const SimTK::State& state) const;
+  // Every touching pair at a state realized to Velocity, in a deterministic order. A pair of two
+  // geoms that never move (a fixed body part on the wall, a held person's trunk) exerts no force
+  // and is left out, unless `fixed_pairs` (the start's overlap check).
+  std::vector<PairReport> CalcContacts(const SimTK::State& state, bool fixed_pairs = false) const;
   const std::vector<EnvironmentPart>& parts() const;
 
   // With FrictionModel::kStiction, after each control step, on its end state (realized to

@@ -210,7 +210,7 @@ void SceneAssembly::CheckInitialOverlaps(const std::vector<contact::PairReport>&
   }
   for (const contact::PairReport& r : contacts) {
     for (const BodyPartSpec& b : body_parts_) {
-      if (r.link != b.name || r.depth <= b.overlap_tolerance) continue;
+      if (b.fixed || r.link != b.name || r.depth <= b.overlap_tolerance) continue;
       std::ostringstream msg;
       msg << "body part '" << b.name << "' overlaps '" << r.part << "' by " << r.depth * 1e3
           << " mm at the start (tolerance " << b.overlap_tolerance * 1e3 << " mm): move it out";

@@ -90,6 +90,9 @@ class SceneAssembly {
       const SimTK::State& s, const std::vector<contact::PairReport>& pairs,
       const std::function<bool(const std::string&)>& is_robot_link) const;
   // Throws Error naming the body part when one overlaps a part by more than its tolerance.
+  // `contacts` includes the pairs of two fixed geoms (ContactModel::CalcContacts with
+  // fixed_pairs), so that a held person's trunk in the wall is found; a fixed body part may
+  // rest in the wall as before.
   void CheckInitialOverlaps(const std::vector<contact::PairReport>& contacts) const;
 
  private:

@@ -71,7 +71,7 @@ struct SceneAssembly::HumanJoints {
   // Ground, the angles on the trunk's Gimbal mobilizer on the carrier (see AddHuman).
   struct Base {
     SimTK::MobilizedBodyIndex carrier, body;  // body: the trunk
-    bool fixed = false;  // fixed_joints "base": the trunk welded, no coordinates
+    bool fixed = false;  // fixed_joints "base": the trunk is part of Ground, no coordinates
     SimTK::Vec6 K, C;  // N m/rad and N m s/rad for the angles, N/m and N s/m for the offset
     int qi[6] = {-1, -1, -1, -1, -1, -1};  // the coordinates' entries in the State's q and u,
     int ui[6] = {-1, -1, -1, -1, -1, -1};  // set once realized

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <unordered_map>
 #include <limits>
 #include <random>
 #include <sstream>
+#include <unordered_map>
 
 #include <Simbody.h>
 
@@ -750,8 +750,11 @@ void Simulation::CheckDivergence() {
 
 void Simulation::StartIntegrator() {
   Impl& im = *impl_;
-  // On the default state, before the integrator owns it.
-  im.scene.CheckInitialOverlaps(Contacts());
+  // On the default state, before the integrator owns it; with the pairs of fixed geoms.
+  if (const contact::ContactModel* c = im.scene.contact()) {
+    im.scene.system().realize(im.state(), SimTK::Stage::Velocity);
+    im.scene.CheckInitialOverlaps(c->CalcContacts(im.state(), true));
+  }
   im.integrator = MakeIntegrator(im.options, im.scene.system());
   SimTK::State& s0 = im.scene.upd_default_state();
   s0.setTime(time());

@@ -106,20 +106,27 @@ TEST(HumanSimTest, MinimumJerkTargetReachesItsAngleWithZeroEndVelocity) {
   EXPECT_NEAR(sim.HumanJointRate("elbow_r"), 0, 1e-3);
 }
 
-// Tests that a human placed into the environment at the start is an error naming it.
+// Tests that a human placed into the environment at the start is an error naming it, also
+// when his base and joints are held (his geometry then never moves, and exerts no force).
 TEST(HumanSimTest, OverlapAtStartIsAnError) {
-  Simulation sim(Options(0.1));
-  HumanSpec person = Person();
-  person.X_WH.translation().z() = -0.05;  // feet 5 cm into the floor
-  AddScene(&sim, person);
-  try {
-    sim.Run();
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("sim:human 'human': segment '"), std::string::npos) << m;
-    EXPECT_NE(m.find("_r' overlaps 'floor' by"), std::string::npos)
-        << e.what();
+  for (const bool held : {false, true}) {
+    Simulation sim(Options(0.1));
+    human::HumanOptions o;
+    if (held) {
+      o.fixed_joints = {"base"};
+      for (const human::Segment& seg : Person().model.segments)
+        if (seg.parent >= 0) o.fixed_joints.push_back(seg.joint);
+    }
+    HumanSpec person = test::MakePerson(o, Eigen::Isometry3d(Eigen::Translation3d(-1.5, 0, -0.05)));
+    AddScene(&sim, person);  // feet 5 cm into the floor
+    try {
+      sim.Run();
+      ADD_FAILURE() << "no error, held " << held;
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("sim:human 'human': segment '"), std::string::npos) << m;
+      EXPECT_NE(m.find("_r' overlaps 'floor' by"), std::string::npos) << m;
+    }
   }
 }
 
