@@ -658,6 +658,7 @@ void Simulation::WriteSamples() {
     // contacts' order, so each sum is SumPartContacts' bit for bit.
     if (im.iso_sums.size() != im.iso_parts.size()) {
       im.iso_sums.assign(im.iso_parts.size(), PartContact{});
+      im.iso_entries_of_part.clear();
       for (size_t i = 0; i < im.iso_parts.size(); ++i)
         im.iso_entries_of_part[im.iso_parts[i].part].push_back(static_cast<int>(i));
     }
