@@ -88,10 +88,15 @@ struct Simulation::Impl {
     int entry;
   };
   std::vector<IsoEntry> iso_parts;
-  // Per part name: its entries in iso_parts (built at the first sample), and each entry's sum
-  // of the step's contacts (scratch, as SumPartContacts of its part and area).
+  // Per part name: its entries in iso_parts; per entry: the step's contacts summed (scratch,
+  // as SumPartContacts of its part and area).
   std::unordered_map<std::string, std::vector<int>> iso_entries_of_part;
   std::vector<PartContact> iso_sums;
+  void AddIsoEntry(const std::string& part, const std::string& area, const report::IsoLimits& limits) {
+    iso_entries_of_part[part].push_back(static_cast<int>(iso_parts.size()));
+    iso_parts.push_back({part, area, iso.AddBodyPart(part, limits)});
+    iso_sums.emplace_back();
+  }
   // Queued joint moves of the human, by coordinate (index pair), in order.
   std::map<std::pair<int, int>, std::deque<JointMove>> human_moves;
 
@@ -322,14 +327,14 @@ void Simulation::EnsureStarted() {
     limits.region = b.region.name;
     limits.F_qs = b.region.F_qs;
     if (b.areas.empty()) {
-      impl_->iso_parts.push_back({b.name, "", impl_->iso.AddBodyPart(b.name, limits)});
+      impl_->AddIsoEntry(b.name, "", limits);
     }
     for (const scene::IsoBodyArea& a : b.areas) {
       limits.body_area = a.id;
       limits.area_note = a.note;
       limits.pressure_limit = a.p_qs;
       limits.transient_pressure_limit = a.p_transient;
-      impl_->iso_parts.push_back({b.name, a.id, impl_->iso.AddBodyPart(b.name, limits)});
+      impl_->AddIsoEntry(b.name, a.id, limits);
     }
   }
   if (const HumanSpec* h = human()) {
@@ -345,7 +350,7 @@ void Simulation::EnsureStarted() {
           limits.area_note = a.note;  // an area not in Table A.2: its limits assumed
           limits.pressure_limit = a.p_qs;
           limits.transient_pressure_limit = a.p_transient;
-          impl_->iso_parts.push_back({g.name, a.id, impl_->iso.AddBodyPart(g.name, limits)});
+          impl_->AddIsoEntry(g.name, a.id, limits);
         }
   }
   impl_->contacts_valid = false;
@@ -656,12 +661,6 @@ void Simulation::WriteSamples() {
   if (!im.iso.empty()) {
     // One pass over the contacts: each pair adds to the entries of its part (and area), in the
     // contacts' order, so each sum is SumPartContacts' bit for bit.
-    if (im.iso_sums.size() != im.iso_parts.size()) {
-      im.iso_sums.assign(im.iso_parts.size(), PartContact{});
-      im.iso_entries_of_part.clear();
-      for (size_t i = 0; i < im.iso_parts.size(); ++i)
-        im.iso_entries_of_part[im.iso_parts[i].part].push_back(static_cast<int>(i));
-    }
     for (PartContact& c : im.iso_sums) c.Clear();
     for (const contact::PairReport& r : Contacts()) {
       const auto it = im.iso_entries_of_part.find(r.part);
