@@ -61,4 +61,52 @@ std::unique_ptr<SimTK::Integrator> MakeIntegrator(const SimulationOptions& optio
   return integrator;
 }
 
+SimTK::Vector CalcReachUWeights(const SimTK::SimbodyMatterSubsystem& matter,
+                                const SimTK::State& state) {
+  SimTK::Vector weights(state.getNU(), 1.0);
+  const int n = matter.getNumBodies();
+  // Each body's mass centre in Ground and the radius of the sphere taken for its mass.
+  std::vector<SimTK::Vec3> p_GC(n);
+  std::vector<double> radius(n, 0.0);
+  for (SimTK::MobilizedBodyIndex c(1); c < n; ++c) {
+    const SimTK::MobilizedBody& body = matter.getMobilizedBody(c);
+    const SimTK::MassProperties& mp = body.getBodyMassProperties(state);
+    p_GC[c] = body.findStationLocationInGround(state, mp.getMassCenter());
+    if (mp.getMass() > 0) {
+      const SimTK::Inertia I_c = mp.calcCentralInertia();
+      radius[c] = std::sqrt(std::max(0.0, I_c.getMoments().sum() / mp.getMass()));
+    }
+  }
+  auto carries = [&](SimTK::MobilizedBodyIndex b, SimTK::MobilizedBodyIndex c) {
+    for (; c != SimTK::GroundIndex; c = matter.getMobilizedBody(c).getParentMobilizedBody()
+                                            .getMobilizedBodyIndex())
+      if (c == b) return true;
+    return false;
+  };
+  for (SimTK::MobilizedBodyIndex b(1); b < n; ++b) {
+    const SimTK::MobilizedBody& body = matter.getMobilizedBody(b);
+    const SimTK::Vec3 p_GB = body.getBodyOriginLocation(state);
+    const int nu = body.getNumU(state);
+    for (int j = 0; j < nu; ++j) {
+      const SimTK::SpatialVec H = body.getHCol(state, SimTK::MobilizerUIndex(j));
+      const SimTK::Vec3& w = H[0];
+      const SimTK::Vec3& v = H[1];
+      double weight = 0;
+      for (SimTK::MobilizedBodyIndex c(1); c < n; ++c) {
+        if (!carries(b, c)) continue;
+        weight = std::max(weight, (v + w % (p_GC[c] - p_GB)).norm() + w.norm() * radius[c]);
+      }
+      weights[body.getFirstUIndex(state) + j] = std::max(weight, kMinUnitWeight);
+    }
+  }
+  return weights;
+}
+
+void InitializeWithReachWeights(SimTK::Integrator* integrator,
+                                const SimTK::MultibodySystem& system, SimTK::State* state) {
+  system.realize(*state, SimTK::Stage::Position);
+  state->updUWeights() = CalcReachUWeights(system.getMatterSubsystem(), *state);
+  integrator->initialize(*state);
+}
+
 }  // namespace clampsim::sim

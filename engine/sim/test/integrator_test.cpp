@@ -3,6 +3,7 @@
 // option checks and their messages.
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -89,6 +90,107 @@ TEST(IntegratorTest, FixedStepErrorFallsWithSubsteps) {
   EXPECT_LT(e1, 0.01);
   EXPECT_LT(e10, e1 / 5);
   EXPECT_GT(e10, e1 / 20);
+}
+
+// A body of mass 1 kg whose mass is a solid ball of radius r about a centre at p_BC.
+SimTK::Body::Rigid BallBody(double r, const SimTK::Vec3& p_BC) {
+  const SimTK::Inertia I_c = SimTK::UnitInertia::sphere(r) * 1.0;  // 2/5 m r^2 per axis
+  return SimTK::Body::Rigid(SimTK::MassProperties(1, p_BC, I_c.shiftFromMassCenter(p_BC, 1)));
+}
+
+// The sphere taken for a ball's mass: sqrt(trace I_c / m) = sqrt(6/5) r.
+double MassRadius(double r) { return std::sqrt(1.2) * r; }
+
+// Tests the reach weights against their closed forms: a slider weighs 1 wherever its mass
+// is; a pin weighs the distance of the farthest mass it carries from its axis plus that
+// mass's radius, including a child's; a ball joint's rotations weigh as pins about their axes;
+// a body spinning about its own centre weighs its radius, and one with no reach the floor.
+TEST(IntegratorTest, ReachWeightsAreTheSpeedOfTheFarthestMassMoved) {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  const double r = 0.02, L1 = 0.3, L2 = 0.2, Lb = 0.4;
+  // A slider along x with its mass 0.5 m off to the side.
+  SimTK::MobilizedBody::Slider slider(matter.Ground(), SimTK::Transform(SimTK::Vec3(5, 0, 0)),
+                                      BallBody(r, SimTK::Vec3(0, 0.5, 0)), SimTK::Transform());
+  // Two pins about z: the first's mass at L1 along x, the second's joint at 2 L1 with its
+  // mass L2 farther, both at the start pose (q = 0).
+  SimTK::MobilizedBody::Pin pin1(matter.Ground(), SimTK::Transform(SimTK::Vec3(0, 5, 0)),
+                                 BallBody(r, SimTK::Vec3(L1, 0, 0)), SimTK::Transform());
+  SimTK::MobilizedBody::Pin pin2(pin1, SimTK::Transform(SimTK::Vec3(2 * L1, 0, 0)),
+                                 BallBody(r, SimTK::Vec3(L2, 0, 0)), SimTK::Transform());
+  // A ball joint with its mass at Lb.
+  SimTK::MobilizedBody::Ball ball(matter.Ground(), SimTK::Transform(SimTK::Vec3(0, -5, 0)),
+                                  BallBody(r, SimTK::Vec3(0, 0, Lb)), SimTK::Transform());
+  // A pin through its own mass centre, and one whose mass is a 10 um ball on its axis.
+  SimTK::MobilizedBody::Pin spin(matter.Ground(), SimTK::Transform(SimTK::Vec3(0, 0, 5)),
+                                 BallBody(r, SimTK::Vec3(0)), SimTK::Transform());
+  SimTK::MobilizedBody::Pin tiny(matter.Ground(), SimTK::Transform(SimTK::Vec3(0, 0, -5)),
+                                 BallBody(1e-5, SimTK::Vec3(0)), SimTK::Transform());
+  SimTK::State state = system.realizeTopology();
+  system.realize(state, SimTK::Stage::Position);
+  const SimTK::Vector w = CalcReachUWeights(matter, state);
+  ASSERT_EQ(w.size(), 8);  // the ball has three u's (and four q's)
+  auto at = [&](const SimTK::MobilizedBody& b, int j = 0) { return w[b.getFirstUIndex(state) + j]; };
+  EXPECT_NEAR(at(slider), 1.0, 1e-12);
+  EXPECT_NEAR(at(pin1), 2 * L1 + L2 + MassRadius(r), 1e-12);
+  EXPECT_NEAR(at(pin2), L2 + MassRadius(r), 1e-12);
+  // About x and y the ball's mass swings at Lb; about z, its axis, it only spins.
+  EXPECT_NEAR(at(ball, 0), Lb + MassRadius(r), 1e-12);
+  EXPECT_NEAR(at(ball, 1), Lb + MassRadius(r), 1e-12);
+  EXPECT_NEAR(at(ball, 2), MassRadius(r), 1e-12);
+  EXPECT_NEAR(at(spin), MassRadius(r), 1e-12);
+  EXPECT_EQ(at(tiny), kMinUnitWeight);
+}
+
+// The largest tip error, m, of a pendulum of length L under gravity (500 rad/s)^2 L (the same
+// swing in angle for every L, a light hand on a stiff contact) released at kAmplitude, in 1 ms control periods for 0.5 s, against
+// a tight run; *steps: the steps taken. The integrator starts as Simulation starts it.
+constexpr double kAmplitude = 0.002;  // rad: at most 1 rad/s, where errors count absolutely
+double PendulumTipError(double L, long* steps) {
+  auto run = [&](const SimulationOptions& options, long* n_steps) {
+    SimTK::MultibodySystem system;
+    SimTK::SimbodyMatterSubsystem matter(system);
+    SimTK::GeneralForceSubsystem forces(system);
+    SimTK::Force::Gravity gravity(forces, matter, -SimTK::YAxis, 2.5e5 * L);
+    SimTK::MobilizedBody::Pin pin(matter.Ground(), SimTK::Transform(),
+                                  BallBody(1e-3 * L, SimTK::Vec3(0, -L, 0)), SimTK::Transform());
+    SimTK::State state = system.realizeTopology();
+    pin.setOneQ(state, 0, kAmplitude);
+    std::unique_ptr<SimTK::Integrator> integrator = MakeIntegrator(options, system);
+    InitializeWithReachWeights(integrator.get(), system, &state);
+    std::vector<double> angle;
+    for (long step = 0; step < 500; ++step) {
+      integrator->reinitialize(SimTK::Stage::Dynamics, false);
+      const double t_next = static_cast<double>(step + 1) * options.dt;
+      while (integrator->getTime() < t_next) integrator->stepTo(t_next);
+      angle.push_back(pin.getOneQ(integrator->getState(), 0));
+    }
+    if (n_steps) *n_steps = integrator->getNumStepsTaken();
+    return angle;
+  };
+  const std::vector<double> angle = run(With("rk3", 1e-3), steps);
+  const std::vector<double> exact = run(With("rkm", 1e-10), nullptr);
+  double error = 0;
+  for (size_t k = 0; k < angle.size(); ++k)
+    error = std::max(error, 2 * L * std::abs(std::sin(0.5 * (angle[k] - exact[k]))));
+  return error;
+}
+
+// Tests that the accuracy means a length: a pendulum a tenth as long, swinging the same
+// angles, is held to about the same tip error in metres, so it takes fewer steps, and both tips stay
+// within 20 x accuracy of their length (as the spring above: local control, global error).
+// Under Simbody's unit weights both would take the same steps and the short one's tip would
+// be held ten times tighter.
+TEST(IntegratorTest, ReachWeightsHoldTheErrorInLengthUnits) {
+  long steps_long = 0, steps_short = 0;
+  const double e_long = PendulumTipError(1.0, &steps_long);
+  const double e_short = PendulumTipError(0.1, &steps_short);
+  std::printf("1 m pendulum: tip error %.3g m in %ld steps; 0.1 m: %.3g m in %ld steps\n",
+              e_long, steps_long, e_short, steps_short);
+  EXPECT_LT(steps_short, 0.8 * steps_long);
+  EXPECT_LT(e_long, 20 * 1e-3 * 1.0);
+  EXPECT_LT(e_short, 20 * 1e-3 * 0.1);
+  EXPECT_GT(e_short, e_long / 3);  // not held ten times tighter
 }
 
 // Tests that unknown names list the valid ones and that substeps are checked.
