@@ -25,6 +25,7 @@
 #include "render/scene_view.h"
 #include "robot/robot.h"
 #include "robot/robot_description.h"
+#include "sim/integrator.h"
 
 namespace clampsim::cli {
 namespace {
@@ -128,7 +129,7 @@ double RunBareSimbody(double duration, double accuracy, Eigen::VectorXd* q_final
   integ.setAccuracy(accuracy);
   integ.setAllowInterpolation(false);
   integ.setMaximumStepSize(1e-3);
-  integ.initialize(state);
+  sim::InitializeWithReachWeights(&integ, system, &state);  // as Simulation starts it
   const Clock::time_point start = Clock::now();
   Eigen::VectorXd start_q = home, goal = home, last_tau = Eigen::VectorXd::Zero(n);
   double t_start = 0;

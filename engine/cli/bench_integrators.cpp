@@ -24,6 +24,7 @@
 #include "lua/drive_params_file.h"
 #include "robot/robot.h"
 #include "robot/robot_description.h"
+#include "sim/integrator.h"
 
 namespace clampsim::cli {
 namespace {
@@ -111,7 +112,7 @@ Outcome RunVariant(const Variant& v, double duration, bool with_wall) {
     integ->setMaximumStepSize(v.max_step);
   }
   integ->setAllowInterpolation(false);
-  integ->initialize(state);
+  sim::InitializeWithReachWeights(integ.get(), system, &state);  // as Simulation starts it
   Outcome out;
   const auto start = std::chrono::steady_clock::now();
   const long steps = std::lround(duration / 1e-3);
