@@ -30,8 +30,8 @@ void CheckIntegratorOptions(const SimulationOptions& options);
 std::unique_ptr<SimTK::Integrator> MakeIntegrator(const SimulationOptions& options,
                                                   const SimTK::MultibodySystem& system);
 
-// The integrator's unit change of every mobility (Simbody's u weights, 1 / unit change): the
-// speed, in m/s, that a unit u gives to the farthest mass of everything the mobility carries.
+// The error control's weight of every generalized speed (Simbody's u weights, 1 / the u's unit
+// change): the speed, in m/s, that a unit u gives the farthest mass of everything it moves.
 // Simbody weighs every u by 1, so a rotation's error counts rad/s as m/s whatever it moves: a
 // hand's wrist was judged as if the hand were a metre long. Here the error of a u is the
 // velocity error it causes where the bodies it moves are, so `accuracy` is one relative
@@ -40,8 +40,8 @@ std::unique_ptr<SimTK::Integrator> MakeIntegrator(const SimulationOptions& optio
 // its mass centre with a sphere of radius sqrt(trace I_c / m) about it (its radius of
 // gyration's size, 1.1 r for a solid ball of radius r), so for a unit u with body velocity
 // (w, v) at the body's origin Bo the weight is the largest |v + w x (p_C - p_Bo)| + |w| r_C,
-// at least kMinUnitWeight. Translations weigh 1, as before. `state` must be realized to
-// Position; the weights are the pose's (the start's).
+// at least kMinUnitWeight. A translation weighs 1. `state` must be realized to Position; the
+// weights are its pose's (Simulation's: the start's).
 constexpr double kMinUnitWeight = 1e-3;  // m/s per unit u: a mobility moving (almost) no mass
 SimTK::Vector CalcReachUWeights(const SimTK::SimbodyMatterSubsystem& matter,
                                 const SimTK::State& state);
