@@ -148,5 +148,14 @@ std::unique_ptr<ClampTruth> MakeClampTruth(const Simulation& sim, const ClampTru
 // One step from sim.Contacts(), the human's joints pressed past their range
 // (Simulation::HumanJointLimitSupports) and, with a clamp monitor, the links it flags now.
 void UpdateClampTruth(const Simulation& sim, ClampTruth* truth);
+// The geometries of a held base (fixed_joints "base": the trunk and the segments fixed to it,
+// part of Ground), empty without one. The truth cannot judge them: they cannot be pushed away,
+// and their own contacts with the scene exert no force and are not in the contact report.
+std::set<std::string> HeldBaseGeometries(const Simulation& sim);
+// The warning for the step's first robot link pressing one of `held` with at least `min_force`
+// (N), or "" when none does: it names the link, the geometry, the force and the time, and
+// says why the clamp truth does not judge it and what to use instead.
+std::string HeldBasePressWarning(const Simulation& sim, const std::set<std::string>& held,
+                                 double min_force);
 
 }  // namespace clampsim::sim

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <set>
 #include <random>
 #include <sstream>
 #include <unordered_map>
@@ -64,6 +65,8 @@ struct Simulation::Impl {
   std::unique_ptr<ClampMonitor> monitor;
   ClampTruthOptions truth_options;
   std::unique_ptr<ClampTruth> truth;
+  // A held base's geometries until a robot link first presses one (then the run's warning).
+  std::set<std::string> held_base_geometries;
   std::vector<bool> link_in_contact;  // per link, this step (the monitor's d_max memory)
   SensorNoise noise;
   std::mt19937_64 rng;
@@ -656,8 +659,20 @@ void Simulation::LimitCommand(Eigen::VectorXd* tau) const {
 // the log row, on the state at t_k.
 void Simulation::WriteSamples() {
   Impl& im = *impl_;
-  if (!im.truth && (!body_parts().empty() || human())) im.truth = MakeClampTruth(*this, im.truth_options);
+  if (!im.truth && (!body_parts().empty() || human())) {
+    im.truth = MakeClampTruth(*this, im.truth_options);
+    im.held_base_geometries = HeldBaseGeometries(*this);
+  }
   if (im.truth) UpdateClampTruth(*this, im.truth.get());
+  if (!im.held_base_geometries.empty()) {  // the first press on a held trunk, once per run
+    const std::string w =
+        HeldBasePressWarning(*this, im.held_base_geometries, im.truth_options.min_force);
+    if (!w.empty()) {
+      std::fprintf(stderr, "clampsim: %s\n", w.c_str());
+      AddWarning(w);
+      im.held_base_geometries.clear();
+    }
+  }
   if (!im.iso.empty()) {
     // One pass over the contacts: each pair adds to the entries of its part (and area), in the
     // contacts' order, so each sum is SumPartContacts' bit for bit.

@@ -3,8 +3,11 @@
 // truth.<part>.clamped (0/1) and truth.<part>.force (N).
 #include <algorithm>
 #include <memory>
+#include <set>
+#include <string>
 
 #include "common/error.h"
+#include "common/format.h"
 #include "sim/clamp_truth.h"
 #include "sim/signals.h"
 #include "sim/simulation.h"
@@ -53,6 +56,39 @@ void UpdateClampTruth(const Simulation& sim, ClampTruth* truth) {
   // A segment pressed past a joint's range bears on its parent through the joint.
   truth->Update(sim.step_count(), sim.Contacts(), sim.HumanJointLimitSupports(),
                 monitor ? &flagged : nullptr);
+}
+
+std::set<std::string> HeldBaseGeometries(const Simulation& sim) {
+  std::set<std::string> held;
+  const HumanSpec* h = sim.human();
+  if (!h || !h->model.base_fixed) return held;
+  const std::vector<human::Segment>& segments = h->model.segments;
+  for (const human::Segment& seg : segments) {
+    const human::Segment* body = &seg;
+    while (body->fixed && body->parent >= 0) body = &segments[body->parent];
+    if (body->parent >= 0) continue;  // moves: a joint on its way to the trunk is free
+    for (const human::SegmentGeometry& g : seg.geometries) held.insert(g.name);
+  }
+  return held;
+}
+
+std::string HeldBasePressWarning(const Simulation& sim, const std::set<std::string>& held,
+                                 double min_force) {
+  if (held.empty()) return "";
+  const std::vector<robot::LinkDescription>& links = sim.robot().description().links;
+  for (const contact::PairReport& r : sim.Contacts()) {
+    if (!(r.normal_force >= min_force) || !held.count(r.part)) continue;
+    if (std::none_of(links.begin(), links.end(),
+                     [&](const robot::LinkDescription& l) { return l.name == r.link; }))
+      continue;
+    return "sim:human: " + r.link + " presses '" + r.part + "' with " +
+           FormatExact(r.normal_force) + " N at t = " + FormatExact(sim.time()) +
+           " s, a segment of the held base (fixed_joints \"base\"): it cannot be pushed away, "
+           "and its contacts with the scene exert no force and are not reported, so the clamp "
+           "truth does not judge it; stand the person on the compliant base (leave \"base\" out "
+           "of fixed_joints) where the robot presses the trunk";
+  }
+  return "";
 }
 
 SignalProvider TruthSignals() {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <memory>
 #include <set>
+#include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -308,11 +310,12 @@ struct WristPress {
   std::unique_ptr<Simulation> sim;
   Eigen::Vector3d a_W;  // the wrist's flexion axis (the forearm's x, held)
 };
-WristPress PressBackOfHand(double push) {
+WristPress PressBackOfHand(double push, const std::vector<std::string>& more_fixed = {}) {
   human::HumanOptions o;
   o.joints["wrist_r_flexion"] = 0.9;
   o.fixed_joints = {"neck", "shoulder_r", "shoulder_l", "elbow_r", "elbow_l", "wrist_l",
                     "hip_r", "hip_l", "knee_r", "knee_l"};
+  o.fixed_joints.insert(o.fixed_joints.end(), more_fixed.begin(), more_fixed.end());
   const HumanSpec person = test::MakePerson(o, Eigen::Isometry3d(Eigen::Translation3d(-1.5, 0, 0)));
   SimulationOptions options;
   options.duration = 1.5;
@@ -378,6 +381,27 @@ TEST(HumanSimTest, HandPressedPastTheWristsRangeIsClampedAgainstTheJointLimit) {
   EXPECT_EQ(e.against, std::set<std::string>{"joint_limit:wrist_r"});
   EXPECT_EQ(e.links, std::set<std::string>{"pad"});
   EXPECT_FALSE(e.end_step.has_value());
+}
+
+// Tests that a link pressing a segment of a held base (here the hand, its wrist held too) is
+// a warning, once, naming the link, the segment and the remedy: the truth cannot judge a
+// segment that cannot be pushed away. A hand free to turn at the wrist of a held person, and a
+// held hand on the compliant base, are not.
+TEST(HumanSimTest, PressOnAHeldBaseIsAWarning) {
+  auto warnings = [](const std::vector<std::string>& more_fixed) {
+    WristPress w = PressBackOfHand(3, more_fixed);
+    w.sim->Run();
+    EXPECT_EQ(w.sim->status(), RunStatus::kCompleted);
+    return w.sim->warnings();
+  };
+  const std::vector<std::string> held = warnings({"base", "wrist_r"});
+  ASSERT_EQ(held.size(), 1u);
+  std::printf("%s\n", held[0].c_str());
+  for (const char* word : {"pad presses 'hand_r' with ", "the held base (fixed_joints \"base\")",
+                           "the clamp truth does not judge it", "compliant base"})
+    EXPECT_NE(held[0].find(word), std::string::npos) << word;
+  EXPECT_TRUE(warnings({"base"}).empty());     // the hand turns at the wrist: judged
+  EXPECT_TRUE(warnings({"wrist_r"}).empty());  // the compliant base gives way: judged
 }
 
 // Tests that the same press at 3 N turns the wrist by about 0.15 rad, within its range: no
