@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <set>
 #include <random>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 

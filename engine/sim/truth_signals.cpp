@@ -13,6 +13,18 @@
 #include "sim/simulation.h"
 
 namespace clampsim::sim {
+namespace {
+
+// The segment whose body `seg` is part of: itself, or its nearest ancestor across fixed joints
+// (the trunk, parent -1, when every joint up to it is fixed).
+const human::Segment& MovingAncestor(const std::vector<human::Segment>& segments,
+                                     const human::Segment& seg) {
+  const human::Segment* body = &seg;
+  while (body->fixed && body->parent >= 0) body = &segments[body->parent];
+  return *body;
+}
+
+}  // namespace
 
 std::unique_ptr<ClampTruth> MakeClampTruth(const Simulation& sim,
                                            const ClampTruthOptions& options) {
@@ -31,8 +43,7 @@ std::unique_ptr<ClampTruth> MakeClampTruth(const Simulation& sim,
   if (const HumanSpec* h = sim.human()) {
     const std::vector<human::Segment>& segments = h->model.segments;
     for (const human::Segment& seg : segments) {
-      const human::Segment* body = &seg;
-      while (body->fixed && body->parent >= 0) body = &segments[body->parent];
+      const human::Segment* body = &MovingAncestor(segments, seg);
       for (const human::SegmentGeometry& g : seg.geometries) {
         if (body == &seg) regions[seg.name] = g.region;
         segment_of[g.name] = body->name;
@@ -64,9 +75,7 @@ std::set<std::string> HeldBaseGeometries(const Simulation& sim) {
   if (!h || !h->model.base_fixed) return held;
   const std::vector<human::Segment>& segments = h->model.segments;
   for (const human::Segment& seg : segments) {
-    const human::Segment* body = &seg;
-    while (body->fixed && body->parent >= 0) body = &segments[body->parent];
-    if (body->parent >= 0) continue;  // moves: a joint on its way to the trunk is free
+    if (MovingAncestor(segments, seg).parent >= 0) continue;  // a free joint on its way: moves
     for (const human::SegmentGeometry& g : seg.geometries) held.insert(g.name);
   }
   return held;
