@@ -773,7 +773,7 @@ void Simulation::StartIntegrator() {
   im.integrator = MakeIntegrator(im.options, im.scene.system());
   SimTK::State& s0 = im.scene.upd_default_state();
   s0.setTime(time());
-  // The error control's unit change of every u is the speed it gives the masses it moves.
+  // The error control weighs every u by the speed it gives the masses it moves.
   InitializeWithReachWeights(im.integrator.get(), im.scene.system(), &s0);
   // Contacts touching at the start stick from the start.
   if (contact::ContactModel* c = im.scene.upd_contact()) c->UpdateStiction(im.integrator->getState());
