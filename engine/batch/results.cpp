@@ -10,6 +10,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/json_file.h"
 #include "common/format.h"
 
 namespace clampsim::batch {
@@ -145,14 +146,7 @@ void WriteResults(const std::string& dir, const std::string& stem, const Results
 }
 
 ResultsFile ReadResults(const std::string& json_path) {
-  std::ifstream in(json_path);
-  if (!in) throw Error("cannot read '" + json_path + "'");
-  nlohmann::ordered_json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw Error("'" + json_path + "' is not valid JSON: " + e.what());
-  }
+  const nlohmann::ordered_json j = ReadJsonObject(json_path, "sweep results");
   ResultsFile file;
   file.header.sweep = j.value("sweep", "");
   file.header.name = j.value("name", "");

@@ -19,6 +19,9 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/json_file.h"
+#include "common/folder_lock.h"
+#include "common/interrupt.h"
 
 extern char** environ;
 
@@ -37,17 +40,8 @@ std::string ReadFile(const fs::path& path) {
   return s.str();
 }
 
-nlohmann::ordered_json ReadJson(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    nlohmann::ordered_json j;
-    in >> j;
-    return j;
-  } catch (const std::exception&) {
-    return nullptr;  // a run killed while writing it
-  }
-}
+// Null for a file that is missing or unreadable (a run killed while writing it).
+nlohmann::ordered_json ReadJson(const fs::path& path) { return TryReadJsonObject(path.string()); }
 
 // The reason a failed run gives: the last "clampsim: error: ..." line of its stderr, else
 // its last non-empty line.
@@ -102,10 +96,8 @@ std::string Parameters(const RunSpec& run) {
   return s;
 }
 
-// Set by SIGINT / SIGTERM: the batch stops its runs and leaves them unfinished (no marker),
-// so that a rerun redoes exactly those.
-volatile std::sig_atomic_t g_interrupted = 0;
-void OnInterrupt(int signal) { g_interrupted = signal; }
+// An interrupt signal (common/interrupt.h): the batch stops its runs and leaves them
+// unfinished (no marker), so that a rerun redoes exactly those.
 
 struct Running {
   pid_t pid;
@@ -181,7 +173,12 @@ BatchOutcome RunBatch(const Sweep& sweep, const BatchOptions& options) {
   const std::vector<RunSpec> runs = Shard(sweep.runs, options.shard_k, options.shard_n);
   const std::string script_bytes = ReadFile(sweep.script);
   const fs::path out_dir = options.out_dir;
-  fs::create_directories(out_dir / "runs");
+  CreateParentFolder((out_dir / "runs" / "x").string(), "batch --out");
+  // One sweep at a time in a folder: a second one would overwrite the first one's runs.
+  const std::shared_ptr<FolderLock> lock = FolderLock::Acquire(out_dir.string(), "batch --out");
+  if (!lock->took_over().empty())
+    std::fprintf(stderr, "clampsim batch: warning: took over the lock of %s in %s, a sweep that "
+                 "ended without releasing it\n", lock->took_over().c_str(), out_dir.c_str());
 
   BatchOutcome outcome;
   outcome.results_stem = options.shard_n > 1 ? "results-" + std::to_string(options.shard_k) +
@@ -240,26 +237,18 @@ BatchOutcome RunBatch(const Sweep& sweep, const BatchOptions& options) {
     std::fflush(stderr);
   };
 
-  g_interrupted = 0;
-  struct sigaction action {}, old_int {}, old_term {};
-  action.sa_handler = OnInterrupt;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, &old_int);
-  sigaction(SIGTERM, &action, &old_term);
   while (finished < pending.size()) {
-    if (g_interrupted) {
+    if (const int signal = PendingSignal()) {
       // Each run gets the signal once: it stops at its next control step and writes its
       // summary ("interrupted"); without a marker, a rerun redoes it.
       for (const Running& r : running) kill(-r.pid, SIGTERM);
       for (const Running& r : running) waitpid(r.pid, nullptr, 0);
-      sigaction(SIGINT, &old_int, nullptr);
-      sigaction(SIGTERM, &old_term, nullptr);
       if (options.progress_bar) std::fprintf(stderr, "\n");
       std::fprintf(stderr,
                    "clampsim: error: batch interrupted: %zu of %zu runs finished and kept, %zu "
                    "stopped; rerun the same command to resume\n",
                    outcome.skipped + finished, runs.size(), running.size());
-      outcome.signal = g_interrupted;
+      outcome.signal = signal;
       return outcome;
     }
     while (running.size() < static_cast<size_t>(options.jobs) && next < pending.size()) {
@@ -338,8 +327,6 @@ BatchOutcome RunBatch(const Sweep& sweep, const BatchOptions& options) {
                    exit_code == 0 ? "" : ": ", message.c_str());
     }
   }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
   if (options.progress_bar) std::fprintf(stderr, "\n");
   outcome.rows = std::move(rows);
   outcome.failed = 0;  // of the shard's runs, skipped ones included (they are all ok)

@@ -12,6 +12,7 @@
 #include <lua.hpp>
 
 #include "common/error.h"
+#include "lua/data_chunk.h"
 #include "common/format.h"
 
 namespace clampsim::batch {
@@ -64,8 +65,7 @@ Sweep LoadSweep(const std::string& path) {
   std::unique_ptr<lua_State, void (*)(lua_State*)> state(luaL_newstate(), lua_close);
   lua_State* L = state.get();
   luaL_openlibs(L);
-  if (luaL_loadfile(L, path.c_str()) != LUA_OK || lua_pcall(L, 0, 1, 0) != LUA_OK)
-    throw Error("sweep " + path + ": " + lua_tostring(L, -1));
+  lua::RunDataChunk(L, path, "sweep");
   if (!lua_istable(L, -1)) throw Error("sweep " + path + ": the file must return a table");
   const int t = lua_gettop(L);
   for (lua_pushnil(L); lua_next(L, t) != 0; lua_pop(L, 1)) {

@@ -7,6 +7,7 @@
 
 #include "clamp/obb_fit.h"
 #include "common/error.h"
+#include "common/interrupt.h"
 
 namespace clampsim::clamp {
 namespace {
@@ -28,6 +29,7 @@ std::vector<int> KMeans(const std::vector<Feature>& items, std::vector<Feature> 
   std::vector<Feature> sums(k);
   std::vector<int> counts(k);
   for (int it = 0; it < iterations; ++it) {
+    ThrowIfInterrupted();  // a fine tree's build takes minutes
     bool changed = false;
     for (std::size_t i = 0; i < items.size(); ++i) {
       const Feature& x = items[i];

@@ -54,8 +54,10 @@ std::string WrittenFiles(const std::string& dir, std::filesystem::file_time_type
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     std::error_code e2;
-    if (entry.is_regular_file(e2) && entry.last_write_time(e2) >= since)
-      names.push_back(entry.path().filename().string());
+    const std::string name = entry.path().filename().string();
+    if (!name.empty() && name[0] != '.' && entry.is_regular_file(e2) &&
+        entry.last_write_time(e2) >= since)
+      names.push_back(name);  // hidden files (the folder's lock) are not outputs
   }
   std::sort(names.begin(), names.end());
   std::string out;
@@ -87,8 +89,8 @@ int RunCommand(const std::string& script, const std::string& out,
   if (outcome.signal) {
     std::fflush(stdout);
     std::fprintf(stderr, "clampsim: interrupted by %s; the outputs say so\n",
-                 clampsim::sim::SignalName(outcome.signal).c_str());
-    return clampsim::sim::SignalExitCode(outcome.signal);
+                 clampsim::SignalName(outcome.signal).c_str());
+    return clampsim::SignalExitCode(outcome.signal);
   }
   // clampsim.expect_* also count in a plain run: a failed one fails the command.
   int failed = 0;
@@ -118,7 +120,7 @@ int BatchCommand(const std::string& sweep_file, const std::string& out, int jobs
   if (!shard.empty()) std::tie(options.shard_k, options.shard_n) = clampsim::batch::ParseShard(shard);
   options.progress_bar = isatty(fileno(stderr)) && std::getenv("CI") == nullptr;
   const clampsim::batch::BatchOutcome outcome = clampsim::batch::RunBatch(sweep, options);
-  if (outcome.signal) return clampsim::sim::SignalExitCode(outcome.signal);
+  if (outcome.signal) return clampsim::SignalExitCode(outcome.signal);
   return outcome.failed ? 1 : 0;
 }
 
@@ -347,8 +349,10 @@ int main(int argc, char** argv) {
   plot->add_option("--height", plot_spec.height, "Height, px")->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
-  // SIGINT/SIGTERM stop a run at its next control step with its outputs written (run_guard.h).
-  if (*run || *test || *render) clampsim::sim::InstallInterruptHandlers();
+  // Interrupt signals stop a command in whole outputs (common/interrupt.h). A sweep or the
+  // suite stops its runs first, so it gives itself longer than they have.
+  if (*run || *test || *render || *obbtree || *plot) clampsim::InstallInterruptHandlers();
+  if (*batch || *suite) clampsim::InstallInterruptHandlers(clampsim::kParentInterruptGrace);
   try {
     if (*run) return RunCommand(script, out, sets);
     if (*bench) return clampsim::cli::RunBenchmark(bench_name);
@@ -445,6 +449,10 @@ int main(int argc, char** argv) {
         std::printf("wrote %s\n", path.c_str());
       return 0;
     }
+  } catch (const clampsim::Interrupted& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "clampsim: %s\n", e.what());
+    return clampsim::SignalExitCode(e.signal());
   } catch (const std::exception& e) {
     std::fflush(stdout);
     std::fprintf(stderr, "clampsim: error: %s\n", e.what());

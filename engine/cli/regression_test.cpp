@@ -10,6 +10,8 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/json_file.h"
+#include "common/interrupt.h"
 #include "lua/script.h"
 
 namespace clampsim::cli {
@@ -17,18 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-Json ReadJsonFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot read '" + path + "'");
-  try {
-    Json j;
-    in >> j;
-    return j;
-  } catch (const std::exception& e) {
-    throw Error("'" + path + "' is not valid JSON: " + e.what());
-  }
-}
 
 // A golden entry's number `field`: finite, and >= 0 unless `signed_ok`; the error names the
 // file, the key and the field.
@@ -100,6 +90,11 @@ int RunRegressionTest(const TestOptions& options) {
   std::fflush(stdout);
   const lua::ScriptOutcome outcome = lua::RunScript(run);  // a script error throws
   const std::string logs = outcome.out_dirs.empty() ? run.out_dir : outcome.out_dirs.front();
+  if (outcome.signal) {  // neither a pass nor a failure of the checks: no verdict
+    std::fprintf(stderr, "clampsim test: INTERRUPTED %s by %s; logs in %s (summary.json)\n",
+                 options.script.c_str(), SignalName(outcome.signal).c_str(), logs.c_str());
+    return SignalExitCode(outcome.signal);
+  }
   int checks = 0;
   std::vector<std::string> failures;
   for (const lua::Expectation& e : outcome.expectations) {
@@ -111,7 +106,7 @@ int RunRegressionTest(const TestOptions& options) {
   // Golden values against the first simulation's summary.json results.
   const fs::path summary_path = fs::path(logs) / "summary.json";
   Json results = Json::object();
-  if (fs::exists(summary_path)) results = ReadJsonFile(summary_path.string()).value("results", Json::object());
+  if (fs::exists(summary_path)) results = ReadJsonObject(summary_path.string(), "summary").value("results", Json::object());
   const bool has_golden = fs::exists(golden_path);
   if (options.update_goldens && !failures.empty() && !options.force) {
     std::fprintf(stderr,
@@ -124,7 +119,7 @@ int RunRegressionTest(const TestOptions& options) {
   }
   // A missing golden file is the same with and without --golden: a note, no golden checks.
   if (options.update_goldens) {
-    Json old = has_golden ? ReadJsonFile(golden_path) : Json::object();
+    Json old = has_golden ? ReadJsonObject(golden_path, "golden") : Json::object();
     const Json old_results = old.value("results", Json::object());
     const std::set<std::string> ignore = old.value("ignore", std::set<std::string>{});
     const std::set<std::string> include = old.value("include", std::set<std::string>{});
@@ -161,7 +156,7 @@ int RunRegressionTest(const TestOptions& options) {
     WriteFileAtomically(golden_path, golden.dump(2) + "\n", "golden");
     std::printf("  wrote %s (%zu values)\n", golden_path.c_str(), golden["results"].size());
   } else if (has_golden) {
-    const Json golden = ReadJsonFile(golden_path);
+    const Json golden = ReadJsonObject(golden_path, "golden");
     const Json golden_results = golden.value("results", Json::object());  // outlives the loop
     const std::set<std::string> include = golden.value("include", std::set<std::string>{});
     for (const auto& [key, entry] : golden_results.items()) {

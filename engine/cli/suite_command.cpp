@@ -24,6 +24,9 @@
 #include "common/atomic_file.h"
 #include "common/data_path.h"
 #include "common/error.h"
+#include "common/json_file.h"
+#include "common/folder_lock.h"
+#include "common/interrupt.h"
 #include "render/plot.h"
 
 extern char** environ;
@@ -53,15 +56,7 @@ struct ScriptRun {
 
 std::string Resolve(const std::string& path) { return FindDataFile(path); }
 
-Json ReadJson(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    return Json::parse(in);
-  } catch (const std::exception&) {
-    return nullptr;
-  }
-}
+Json ReadJson(const fs::path& path) { return TryReadJsonObject(path.string()); }
 
 std::string Field(const Json& j, const char* name, const std::string& context) {
   if (!j.contains(name) || !j[name].is_string() || j[name].get<std::string>().empty())
@@ -506,9 +501,14 @@ int RunSuite(const SuiteOptions& options) {
   if (!fs::is_directory(scripts_dir)) throw Error("suite: no scripts folder '" + scripts_dir + "'");
   const std::string spec_file =
       options.spec.empty() ? (fs::path(scripts_dir) / "report_spec.json").string() : Resolve(options.spec);
-  const Json spec = ReadJson(spec_file);
-  if (spec.is_null()) throw Error("suite: cannot read or parse '" + spec_file + "'");
+  const Json spec = ReadJsonObject(spec_file, "suite: report spec");
   CheckSpec(spec, spec_file);
+  // One suite at a time in a folder: a second one would overwrite the first one's runs.
+  CreateParentFolder((fs::path(options.out_dir) / "REPORT.md").string(), "suite --out");
+  const std::shared_ptr<FolderLock> lock = FolderLock::Acquire(options.out_dir, "suite --out");
+  if (!lock->took_over().empty())
+    std::fprintf(stderr, "clampsim suite: warning: took over the lock of %s in %s, a suite that "
+                 "ended without releasing it\n", lock->took_over().c_str(), options.out_dir.c_str());
 
   // The spec's scripts in its order, then any other script of the folder (so a new one runs
   // and shows up in the report even before it has rows).
@@ -616,8 +616,13 @@ int RunSuite(const SuiteOptions& options) {
       fill_slots();
       print_done();
       if (running.empty()) continue;
+      ThrowIfInterrupted();  // the handler below stops the runs; each writes its summary
       int status = 0;
-      const pid_t pid = waitpid(-1, &status, 0);
+      const pid_t pid = waitpid(-1, &status, WNOHANG);
+      if (pid == 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        continue;
+      }
       if (pid < 0) {
         if (errno == EINTR) continue;
         throw Error(std::string("suite: waiting for the runs: ") + std::strerror(errno));
@@ -632,7 +637,7 @@ int RunSuite(const SuiteOptions& options) {
       run.done = true;
       print_done();
     }
-  } catch (...) {  // a run could not start or be waited for: stop the others, leave no orphan
+  } catch (...) {  // interrupted, or a run could not start or be waited for: stop the others
     for (const auto& [pid, i] : running) kill(pid, SIGTERM);
     for (const auto& [pid, i] : running) {
       int status = 0;

@@ -1,4 +1,7 @@
-add_library(clampsim_common STATIC data_path.cpp)
+add_library(clampsim_common STATIC child_process.cpp data_path.cpp folder_lock.cpp interrupt.cpp json_file.cpp)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(clampsim_common PUBLIC Threads::Threads nlohmann_json::nlohmann_json)
 target_include_directories(clampsim_common PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_compile_definitions(clampsim_common PRIVATE CLAMPSIM_DATA_DIR="${PROJECT_SOURCE_DIR}")
 add_subdirectory(test)

@@ -4,6 +4,7 @@
 // at the target untouched.
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -27,10 +28,14 @@ inline void CreateParentFolder(const std::string& path, const std::string& what)
   }
 }
 
-// ".<name>.tmp-<pid>" beside `path`: hidden, unique per process, on the same file system.
+// ".<name>.tmp-<pid>-<n>" beside `path`: hidden, unique per process and call (two threads
+// may write the same file: a run's summary and the interrupt watchdog's), on the same file
+// system.
 inline std::string TemporaryPathFor(const std::string& path) {
+  static std::atomic<unsigned> counter{0};
   const std::filesystem::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid())))
+  return (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()) +
+                             "-" + std::to_string(counter++)))
       .string();
 }
 

@@ -108,11 +108,19 @@ void ReadImageFields(lua_State* L, int table, const std::string& ctx,
   }
 }
 
+// A request after the run has ended would never be drawn: an error, not a silent no-op.
+void CheckBeforeEnd(const sim::Simulation& sim, const std::string& ctx) {
+  const sim::RunStatus s = sim.status();
+  if (s != sim::RunStatus::kNotRun && s != sim::RunStatus::kRunning)
+    throw Error(ctx + ": the run has already ended (" + sim::RunStatusName(s) +
+                "): ask for snapshots and videos before sim:run()");
+}
+
 // The output folder must exist, or be the output folder of one of the script's simulations
 // (made when it writes; a helper simulation with out = "" may draw into another's).
 void CheckWritable(lua_State* L, const sim::Simulation& sim, const std::string& file,
                    const std::string& ctx) {
-  const fs::path p(render::OutputPath(sim, render::ExpandTime(file, 0)));
+  const fs::path p(render::OutputPath(sim, render::ExpandTime(file, 0), ctx));
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   for (const SimPtr& other : GetContext(L).sims)
     if (!other->options().out_dir.empty() &&
@@ -130,6 +138,7 @@ int l_snapshot(lua_State* L) {
     SimPtr& sim = CheckSim(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     const std::string ctx = "sim:snapshot";
+    CheckBeforeEnd(*sim, ctx);
     CheckKeys(L, 2,
               {"at", "every", "on", "part", "file", "camera", "width", "height", "overlays",
                "arrow_scale"},
@@ -179,6 +188,7 @@ int l_video(lua_State* L) {
     SimPtr& sim = CheckSim(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     const std::string ctx = "sim:video";
+    CheckBeforeEnd(*sim, ctx);
     CheckKeys(L, 2, {"file", "fps", "speed", "camera", "width", "height", "overlays", "arrow_scale"},
               ctx);
     render::SnapshotSpec spec;
@@ -199,7 +209,7 @@ int l_video(lua_State* L) {
       throw Error(ctx + ": speed (simulated s per video s) must be > 0, got " +
                   FormatExact(speed));
     CheckWritable(L, *sim, spec.file, ctx);
-    spec.file = render::OutputPath(*sim, spec.file);
+    spec.file = render::OutputPath(*sim, spec.file, ctx);
     RecorderOf(L, *sim).AddVideo(*sim, spec, fps, speed);
     return 0;
   });
@@ -330,8 +340,8 @@ int l_plot(lua_State* L) {
                "height"},
               ctx);
     render::PlotSpec spec;
-    spec.file = render::OutputPath(*sim, OptStringField(L, 2, "file", "", ctx));
-    spec.csv = render::OutputPath(*sim, OptStringField(L, 2, "csv", "log.csv", ctx));
+    spec.file = render::OutputPath(*sim, OptStringField(L, 2, "file", "", ctx), ctx);
+    spec.csv = render::InputPath(*sim, OptStringField(L, 2, "csv", "log.csv", ctx));
     spec.x = OptStringField(L, 2, "x", spec.x, ctx);
     spec.xlabel = OptStringField(L, 2, "xlabel", "", ctx);
     spec.xrange = RangeField(L, 2, "xrange", ctx);

@@ -1,10 +1,12 @@
 // Lua bindings of engine/sim: clampsim.new{...} and the Simulation methods.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
 #include "common/atomic_file.h"
 #include "lua/bindings.h"
+#include "lua/data_chunk.h"
 #include "lua/drive_params_file.h"
 #include "lua/lua_util.h"
 #include "lua/scene_files.h"
@@ -136,9 +138,17 @@ int l_new(lua_State* L) {
     if (!no_output) {
       // Created now, so that a folder that cannot be is an error naming it, here.
       CreateParentFolder((fs::path(o.out_dir) / "summary.json").string(), ctx + ": out");
+      context.folder_locks.push_back(FolderLock::Acquire(o.out_dir, ctx + ": out"));
       sim::RemoveStaleOutputs(o.out_dir);
     }
     auto sim = std::make_shared<sim::Simulation>(o);
+    if (!no_output && !context.folder_locks.back()->took_over().empty())
+      sim->AddWarning("took over the output folder's lock of " +
+                      context.folder_locks.back()->took_over() +
+                      ", a run that ended without releasing it (killed)");
+    if (no_output)
+      std::fprintf(stderr, "clampsim: note: %s: out = \"\" writes no files for this simulation\n",
+                   ctx.c_str());
     context.sims.push_back(sim);
     context.step_bounds[sim.get()] = {max_integrator_steps, max_step_wall_time};
     NewUserdata<SimPtr>(L, kSimType, sim);
@@ -273,12 +283,7 @@ int l_environment(lua_State* L) {
     if (lua_type(L, 2) == LUA_TSTRING) {
       const std::string path = ResolvePath(L, lua_tostring(L, 2));
       ctx = path;
-      if (luaL_loadfile(L, path.c_str()) != LUA_OK) {
-        const std::string message = RestoreChunkName(lua_tostring(L, -1), path);
-        lua_pop(L, 1);
-        throw Error(message);
-      }
-      ProtectedCall(L, 0, 1);
+      RunDataChunk(L, path, "environment");
       lua_replace(L, 2);
     }
     if (!lua_istable(L, 2)) throw Error(ctx + ": expected a table {parts = {...}} or a file name");
@@ -407,6 +412,13 @@ int l_step(lua_State* L) {
     SimPtr& sim = CheckSim(L, 1);
     CheckNotInsideStep(L, "sim:step");
     CheckNotEnded(*sim, "sim:step");
+    // A run never passes its duration: its summary and ISO/TS 15066 verdict are of [0, duration].
+    const int64_t total = std::llround(sim->options().duration / sim->options().dt);
+    if (n > total - sim->step_count())
+      throw Error("sim:step(" + std::to_string(n) + ") from t = " + FormatExact(sim->time()) +
+                  " s passes the duration " + FormatExact(sim->options().duration) + " s (" +
+                  std::to_string(total - sim->step_count()) +
+                  " steps are left): give clampsim.new a longer duration");
     MarkConfigured(L, *sim);
     try {
       sim->Step(n);

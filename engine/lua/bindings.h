@@ -9,6 +9,7 @@
 
 #include <lua.hpp>
 
+#include "common/folder_lock.h"
 #include "lua/render_request.h"
 #include "render/recorder.h"
 #include "lua/script.h"
@@ -43,6 +44,8 @@ struct ScriptContext {
   // clampsim.new{max_integrator_steps, max_step_wall_time}: the work bound of a control step,
   // applied by sim:robot (robot::RobotOptions), per simulation.
   std::map<const sim::Simulation*, std::pair<double, double>> step_bounds;
+  // The output folders this script writes, each locked against a second live run (FolderLock).
+  std::vector<std::shared_ptr<FolderLock>> folder_locks;
 };
 
 // bind_render.cpp: draws the snapshots and videos a simulation captured (after sim:run(),

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <map>
 
+#include "common/json_file.h"
+#include "lua/data_chunk.h"
 #include "lua/lua_util.h"
 
 namespace clampsim::lua {
@@ -78,15 +80,11 @@ void CheckDriveDynamics(const std::string& where, const robot::JointDriveParams&
 }  // namespace
 
 robot::DriveParams LoadDriveParams(const std::string& path, const robot::RobotDescription& robot) {
-  if (!std::ifstream(path)) throw Error("drive parameter file '" + path + "' not found");
+  CheckReadableFile(path, "drive parameter file");
   std::unique_ptr<lua_State, void (*)(lua_State*)> state(luaL_newstate(), lua_close);
   lua_State* L = state.get();
   luaL_openlibs(L);
-  if (luaL_loadfile(L, path.c_str()) != LUA_OK) {
-    const std::string message = lua_tostring(L, -1);
-    throw Error(message);
-  }
-  ProtectedCall(L, 0, 1);
+  RunDataChunk(L, path, "drive parameter file");
   if (!lua_istable(L, -1)) throw Error(path + ": must return a table");
   CheckKeys(L, -1, {"defaults", "joints", "tau_rate_max", "limit_stiffness", "limit_dissipation"},
             path);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "lua/bindings.h"
+#include "lua/data_chunk.h"
 #include "lua/lua_util.h"
 
 namespace clampsim::lua {
@@ -122,13 +123,7 @@ contact::EnvironmentPart ReadPart(lua_State* L, int index, const std::string& ct
 
 int RunDataFile(lua_State* L, const std::string& path, const std::string& what,
                 const std::string& expected) {
-  if (!std::ifstream(path)) throw Error(what + " '" + path + "' not found");
-  if (luaL_loadfile(L, path.c_str()) != LUA_OK) {
-    const std::string message = RestoreChunkName(lua_tostring(L, -1), path);
-    lua_pop(L, 1);
-    throw Error(message);
-  }
-  ProtectedCall(L, 0, 1);
+  RunDataChunk(L, path, what);
   const int t = lua_gettop(L);
   if (!lua_istable(L, t)) throw Error(path + ": must return a table " + expected);
   return t;

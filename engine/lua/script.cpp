@@ -5,6 +5,7 @@
 #include <fstream>
 #include <memory>
 
+#include "common/json_file.h"
 #include "lua/bindings.h"
 #include "lua/lua_util.h"
 #include "sim/run_guard.h"
@@ -17,8 +18,8 @@ namespace {
 constexpr int kHookInstructions = 10000;
 
 void InterruptHook(lua_State* L, lua_Debug*) {
-  if (const int signal = sim::PendingSignal())
-    luaL_error(L, "interrupted by %s", sim::SignalName(signal).c_str());
+  if (const int signal = PendingSignal())
+    luaL_error(L, "interrupted by %s", SignalName(signal).c_str());
 }
 
 // The true end of each of the script's simulations, once the script is over: a summary must
@@ -36,7 +37,7 @@ void FinishSimulations(const ScriptContext& context, const std::string& failure,
     const std::string at = " at t = " + FormatExact(sim->time()) + " s";
     if (signal) {
       sim->Conclude(sim::RunStatus::kInterrupted,
-                    "interrupted by " + sim::SignalName(signal) + at, signal);
+                    "interrupted by " + SignalName(signal) + at, signal);
     } else if (exit_code >= 0) {
       sim->Conclude(sim::RunStatus::kExited,
                     "the script called os.exit(" + std::to_string(exit_code) + ")" + at, 0,
@@ -82,7 +83,7 @@ int l_exit(lua_State* L) {
 }  // namespace
 
 ScriptOutcome RunScript(const ScriptOptions& options) {
-  if (!std::ifstream(options.path)) throw Error("script '" + options.path + "' not found");
+  CheckReadableFile(options.path, "script");
   ScriptContext context;
   context.script_path = options.path;
   context.out_override = options.out_dir;
@@ -122,7 +123,7 @@ ScriptOutcome RunScript(const ScriptOptions& options) {
         failure = e.what();
       }
     }
-    signal = sim::PendingSignal();
+    signal = PendingSignal();
     // Nothing is lost on failure: every simulation writes its summary and closes its log.
     FinishSimulations(context, failure, signal, -1, UnusedSets(context));
   }

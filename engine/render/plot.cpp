@@ -2,26 +2,52 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
 
+#include "common/atomic_file.h"
+#include "common/child_process.h"
 #include "common/error.h"
 
 namespace clampsim::render {
 namespace {
 
-// gnuplot single-quoted string: '' stands for a quote.
+// Every text that reaches gnuplot (titles, labels, legends, column names, file names) is one
+// single-quoted string: there gnuplot substitutes nothing (no backquotes, no @macros, no
+// backslash escapes) and '' stands for a quote. Only a line break could end the string and
+// start a command, so control characters become spaces. Data never runs (README.md, "Trust").
 std::string Quote(const std::string& s) {
   std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  for (char c : s) {
+    if (c == '\'')
+      out += "''";
+    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      out += ' ';
+    else
+      out += c;
+  }
   return out + "'";
 }
 
-bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+// A file name as gnuplot reads it: absolute, because a name that starts with '<' (plot) or
+// '|' (set output) would be a shell command.
+std::string QuotePath(const std::string& path) {
+  return Quote(std::filesystem::absolute(path).lexically_normal().string());
+}
+
+// gnuplot writes here (hidden, per process); renamed to the plot's name once it succeeded.
+std::string TemporaryPlotPath(const std::string& file) {
+  const std::filesystem::path p(file);
+  return (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(getpid()) +
+                             ".png"))
+      .string();
+}
 
 const char* const kLineColours[] = {"#c00000", "#7030a0", "#008000", "#e08000", "#404040"};
 
@@ -123,12 +149,28 @@ std::vector<std::string> CsvHeader(const std::string& path) {
 
 namespace {
 
+// A ragged table would be drawn with its columns shifted: refused, naming the first bad line.
+void CheckCsvRows(const std::string& path, size_t columns) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // the header
+  for (size_t number = 2; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const size_t fields = 1 + static_cast<size_t>(std::count(line.begin(), line.end(), ','));
+    if (fields != columns)
+      throw Error("plot: CSV '" + path + "' line " + std::to_string(number) + " has " +
+                  std::to_string(fields) + " fields for the header's " + std::to_string(columns) +
+                  " columns");
+  }
+}
+
 // One panel's commands and its plot line; `ix` and `index` look columns up.
 // `stacked`: one of several subplots; `bottom`: the lowest, which alone labels the x axis.
 void WritePanel(const PlotSpec& spec, const PlotPanel& panel, int ix,
                 const std::function<int(const std::string&)>& index, bool stacked, bool bottom,
                 std::ostream& g) {
-  const std::string data = Quote(spec.csv);
+  const std::string data = QuotePath(spec.csv);
   // The shared x range; bars and columns place their own x.
   if ((panel.kind == "lines" || panel.kind == "timeline") && spec.xrange.set())
     g << "set xrange " << RangeText(spec.xrange) << "\n";
@@ -172,7 +214,7 @@ void WritePanel(const PlotSpec& spec, const PlotPanel& panel, int ix,
     g << "set ytics (";
     for (size_t k = 0; k < iy.size(); ++k)
       g << (k ? ", " : "") << Quote(panel.y[k]) << " " << k + 1;
-    g << ")\nset yrange [0.4:" << iy.size() + 0.6 << "]\nunset key\nplot ";
+    g << ") noenhanced\nset yrange [0.4:" << iy.size() + 0.6 << "]\nunset key\nplot ";
     for (size_t k = 0; k < iy.size(); ++k)
       g << (k ? ", " : "") << data << " using " << ix << ":($" << iy[k] << " > 0 ? " << k + 1
         << " : NaN) every ::1 with lines linewidth 12";
@@ -236,7 +278,7 @@ std::string GnuplotScript(const PlotSpec& spec) {
   std::ostringstream g;
   g << "set terminal pngcairo size " << spec.width << "," << spec.height
     << " enhanced font 'Sans,10'\n"
-    << "set output " << Quote(spec.file + ".tmp") << "\n"
+    << "set output " << QuotePath(TemporaryPlotPath(spec.file)) << "\n"
     << "set datafile separator ','\n"
     << "set grid\nset key inside right top noenhanced box opaque\n";
   if (spec.logx) g << "set logscale x\n";
@@ -273,34 +315,29 @@ std::string GnuplotScript(const PlotSpec& spec) {
 }
 
 void Plot(const PlotSpec& spec) {
-  if (!HaveGnuplot()) throw Error("plot: gnuplot not found: install Debian's gnuplot-nox");
   const std::string text = GnuplotScript(spec);
+  CheckCsvRows(spec.csv, CsvHeader(spec.csv).size());
+  if (!ProgramOnPath("gnuplot")) throw Error("plot: gnuplot not found: install Debian's gnuplot-nox");
   char script[] = "/tmp/clampsim_plot_XXXXXX";
   const int fd = mkstemp(script);
   if (fd < 0) throw Error("plot: cannot create a temporary gnuplot script");
+  const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
   close(fd);
-  {
-    std::ofstream out(script);
-    out << text;
-  }
-  const std::string cmd = std::string("gnuplot ") + script + " 2>" + script + ".err";
-  const int rc = std::system(cmd.c_str());
-  std::string err;
-  {
-    std::ifstream in(std::string(script) + ".err");
-    std::getline(in, err, '\0');
+  const std::string tmp = TemporaryPlotPath(spec.file);
+  std::string failure = written ? "" : "cannot write the gnuplot script " + std::string(script);
+  if (failure.empty()) {
+    // The script as a file argument, not through a shell: nothing in a name is parsed.
+    ChildProcess gnuplot({"gnuplot", script}, false, "plot '" + spec.file + "'");
+    failure = gnuplot.Wait();
   }
   std::remove(script);
-  std::remove((std::string(script) + ".err").c_str());
-  const std::string tmp = spec.file + ".tmp";
-  if (rc != 0) {
-    std::remove(tmp.c_str());
-    throw Error("plot: gnuplot failed writing '" + spec.file + "': " + err);
+  if (failure.empty() && !std::ifstream(tmp, std::ios::binary))
+    failure = "gnuplot wrote no file";
+  if (!failure.empty()) {
+    std::remove(tmp.c_str());  // a partial image never takes the final name
+    throw Error("plot: '" + spec.file + "' not written: " + failure);
   }
-  if (!std::ifstream(tmp, std::ios::binary))
-    throw Error("plot: gnuplot wrote no file '" + spec.file + "'" + (err.empty() ? "" : ": " + err));
-  if (std::rename(tmp.c_str(), spec.file.c_str()) != 0)
-    throw Error("plot: cannot rename '" + tmp + "' to '" + spec.file + "'");
+  CommitTemporary(tmp, spec.file, "plot");
 }
 
 }  // namespace clampsim::render

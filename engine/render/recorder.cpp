@@ -1,13 +1,21 @@
 #include "render/recorder.h"
 
+#include <signal.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <map>
 #include <sstream>
 
+#include "common/atomic_file.h"
+#include "common/child_process.h"
 #include "common/error.h"
+#include "common/format.h"
+#include "common/interrupt.h"
 #include "sim/simulation.h"
 
 namespace clampsim::render {
@@ -66,13 +74,6 @@ void TrackEvent(ImageJob* job, sim::Simulation& s) {
   }
 }
 
-// A shell word in single quotes.
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 // One camera for the whole video: "auto" frames the union of every frame's focus.
 Camera VideoCamera(const sim::Simulation& sim, const VideoJob& job) {
   if (job.spec.camera_name.empty()) return job.spec.camera;
@@ -93,43 +94,54 @@ Camera VideoCamera(const sim::Simulation& sim, const VideoJob& job) {
 }
 
 // Pipes the frames as raw RGB into ffmpeg (H.264 in MP4), written to a temporary name and
-// renamed, so a failed encoding never leaves a partial video.
+// renamed, so a failed or interrupted encoding never leaves a partial video under its name.
 void EncodeVideo(const sim::Simulation& sim, const VideoJob& job) {
-  if (job.frames.empty()) throw Error("sim:video '" + job.spec.file + "': no frame was captured");
-  if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0)
-    throw Error("sim:video: ffmpeg not found: install Debian's ffmpeg");
+  const std::string what = "sim:video '" + job.spec.file + "'";
+  if (job.frames.empty()) throw Error(what + ": no frame was captured");
+  if (!ProgramOnPath("ffmpeg")) throw Error(what + ": ffmpeg not found: install Debian's ffmpeg");
   const Camera cam = VideoCamera(sim, job);
-  const fs::path dir = fs::path(job.spec.file).parent_path();
-  if (!dir.empty()) fs::create_directories(dir);
+  CreateParentFolder(job.spec.file, what);
   const std::string tmp = job.spec.file + ".part";
-  std::ostringstream cmd;
-  cmd << "ffmpeg -hide_banner -loglevel error -nostdin -y -f rawvideo -pix_fmt rgb24 -s "
-      << job.spec.width << "x" << job.spec.height << " -framerate " << job.fps
-      << " -i - -an -c:v libx264 -preset veryfast -crf 23 -pix_fmt yuv420p -movflags +faststart"
-      << " -f mp4 " << ShellQuote(tmp);
-  std::FILE* pipe = popen(cmd.str().c_str(), "w");
-  if (!pipe) throw Error("sim:video: cannot start ffmpeg");
-  bool written = true;
+  // Writable before ffmpeg starts: a folder that is not is named here, not in ffmpeg's words.
+  if (std::FILE* probe = std::fopen(tmp.c_str(), "wb")) {
+    std::fclose(probe);
+  } else {
+    throw Error(what + ": cannot write '" + tmp + "': " + std::strerror(errno));
+  }
+  // "file:" so that no part of the name is read as an ffmpeg protocol.
+  const std::string target = "file:" + fs::absolute(tmp).string();
+  ChildProcess ffmpeg({"ffmpeg", "-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-f",
+                       "rawvideo", "-pix_fmt", "rgb24", "-s",
+                       std::to_string(job.spec.width) + "x" + std::to_string(job.spec.height),
+                       "-framerate", FormatExact(job.fps), "-i", "-", "-an", "-c:v", "libx264",
+                       "-preset", "veryfast", "-crf", "23", "-pix_fmt", "yuv420p", "-movflags",
+                       "+faststart", "-f", "mp4", target},
+                      true, what);
+  // Should a frame not end after a signal, the watchdog takes ffmpeg and the part with it.
+  const AbandonAction abandon([pid = ffmpeg.pid(), tmp](int) {
+    kill(-pid, SIGKILL);
+    std::remove(tmp.c_str());
+  });
+  std::string failure;
   try {
     for (const SceneFrame& f : job.frames) {
+      ThrowIfInterrupted();
       const Image img = Render(BuildSceneView(sim, f, job.spec.overlays), cam, job.spec.width,
                                job.spec.height);
-      written = written && std::fwrite(img.rgb.data(), 1, img.rgb.size(), pipe) == img.rgb.size();
-      if (!written) break;
+      if (!ffmpeg.Write(img.rgb.data(), img.rgb.size())) break;  // ffmpeg's message follows
     }
   } catch (...) {
-    pclose(pipe);
+    ffmpeg.Kill();
+    ffmpeg.Wait();
     std::remove(tmp.c_str());
     throw;
   }
-  const int rc = pclose(pipe);
-  if (!written || rc != 0) {
+  failure = ffmpeg.Wait();
+  if (!failure.empty()) {
     std::remove(tmp.c_str());
-    throw Error("sim:video: ffmpeg failed writing '" + job.spec.file + "' (exit status " +
-                std::to_string(rc) + ")");
+    throw Error(what + ": not written: " + failure);
   }
-  if (std::rename(tmp.c_str(), job.spec.file.c_str()) != 0)
-    throw Error("sim:video: cannot rename '" + tmp + "' to '" + job.spec.file + "'");
+  CommitTemporary(tmp, job.spec.file, what);
 }
 
 }  // namespace
@@ -145,7 +157,18 @@ const char* TriggerName(SnapshotTrigger trigger) {
   return "unknown";
 }
 
-std::string OutputPath(const sim::Simulation& sim, const std::string& file) {
+std::string OutputPath(const sim::Simulation& sim, const std::string& file,
+                       const std::string& what) {
+  if (fs::path(file).is_absolute() || sim.options().out_dir.empty()) return file;
+  const fs::path inside = fs::path(file).lexically_normal();
+  if (inside.empty() || *inside.begin() == ".." || inside == ".")
+    throw Error(what + ": '" + file + "' is not a file inside the output folder '" +
+                sim.options().out_dir +
+                "': give a name inside it, or an absolute path to write elsewhere on purpose");
+  return (fs::path(sim.options().out_dir) / inside).string();
+}
+
+std::string InputPath(const sim::Simulation& sim, const std::string& file) {
   if (fs::path(file).is_absolute() || sim.options().out_dir.empty()) return file;
   return (fs::path(sim.options().out_dir) / file).string();
 }
@@ -214,7 +237,7 @@ void Recorder::AddSnapshot(sim::Simulation& sim, SnapshotSpec spec, SnapshotTrig
   impl_->images.push_back(job);
   // Callbacks only capture frames (q, positions, contacts): cheap, drawn after the run.
   auto capture = [job](sim::Simulation& s) {
-    job->frames.emplace_back(OutputPath(s, ExpandTime(job->spec.file, s.time())),
+    job->frames.emplace_back(OutputPath(s, ExpandTime(job->spec.file, s.time()), "sim:snapshot"),
                              CaptureFrame(s, job->spec.overlays));
   };
   switch (trigger) {
@@ -279,7 +302,7 @@ void Recorder::Flush(sim::Simulation& sim, bool warn_missing) {
       }
       auto frame = job->best_frame.find(part);
       if (frame != job->best_frame.end()) {
-        job->frames.emplace_back(OutputPath(sim, ExpandTime(job->spec.file, frame->second.t)),
+        job->frames.emplace_back(OutputPath(sim, ExpandTime(job->spec.file, frame->second.t), "sim:snapshot"),
                                  frame->second);
         im.rendered.push_back({job->frames.back().first, trigger, part, frame->second.t,
                                job->best_force[part], 1});

@@ -40,8 +40,12 @@ struct Rendered {
   int frames = 1;
 };
 
-// Where a snapshot or video goes: relative paths in the simulation's output folder.
-std::string OutputPath(const sim::Simulation& sim, const std::string& file);
+// Where a snapshot, video or plot goes: a relative path inside the simulation's output
+// folder; one that climbs out of it ("../x.png") is an error, an absolute path is taken as
+// given (on purpose). InputPath: a file read (a plot's CSV), relative to the same folder.
+std::string OutputPath(const sim::Simulation& sim, const std::string& file,
+                       const std::string& what);
+std::string InputPath(const sim::Simulation& sim, const std::string& file);
 // "{t}" in a file name becomes the time in ms, zero padded, so periodic snapshots sort.
 std::string ExpandTime(const std::string& file, double t);
 // Throws clampsim::Error naming `context` unless `part` is a body part, a human segment

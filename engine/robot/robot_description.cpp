@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "common/json_file.h"
 #include "common/format.h"
 
 namespace clampsim::robot {
@@ -112,8 +113,8 @@ std::string CollisionPrimitivesPath(const std::string& mesh_path) {
 }
 
 std::vector<CollisionPrimitive> ReadCollisionPrimitives(const std::string& path) {
+  CheckReadableFile(path, "collision primitives file");
   std::ifstream in(path);
-  if (!in) throw Error("collision primitives file '" + path + "' not found or not readable");
   std::vector<CollisionPrimitive> out;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
@@ -189,10 +190,7 @@ int RobotDescription::GetLinkIndex(const std::string& link_name,
 }
 
 RobotDescription LoadUrdf(const std::string& path) {
-  {
-    std::ifstream probe(path);
-    if (!probe) throw Error("URDF file '" + path + "' not found or not readable");
-  }
+  CheckReadableFile(path, "URDF file");
   CollectingHandler handler;
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr model;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "common/interrupt.h"
 
 namespace clampsim::sim {
 namespace {
@@ -140,6 +141,7 @@ ClampOracleResult RunClampOracle(ClampMonitor* monitor, const robot::RigidModel&
   ClampOracleResult result;
   constexpr double kDt = 1e-3;
   for (std::int64_t c = 0; c < options.configurations; ++c) {
+    ThrowIfInterrupted();  // 1e8 configurations take hours: a signal ends them at once
     Eigen::VectorXd q(n), qdot(n);
     for (int i = 0; i < n; ++i) {
       const robot::JointDescription& j = robot.movable_joint(i);

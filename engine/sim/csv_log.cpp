@@ -18,14 +18,18 @@ constexpr size_t kChunkBytes = 1 << 16;
 
 }  // namespace
 
-CsvLog::~CsvLog() { Close(); }
+CsvLog::~CsvLog() {
+  try {
+    Close();
+  } catch (const std::exception&) {
+    // A destructor cannot report: Simulation::Finish closes the log itself and reports there.
+  }
+}
 
 void CsvLog::Open(const std::string& path, const std::vector<std::string>& columns) {
   Close();
   CreateParentFolder(path, "log");
-  // Written under a temporary name and renamed by Close(): a reader never sees a partial table.
-  temporary_ = TemporaryPathFor(path);
-  file_ = std::fopen(temporary_.c_str(), "w");
+  file_ = std::fopen(path.c_str(), "w");
   if (!file_) throw Error("cannot write log '" + path + "': " + std::strerror(errno));
   std::setvbuf(file_, nullptr, _IONBF, 0);  // CsvLog buffers whole rows itself
   path_ = path;
@@ -33,6 +37,7 @@ void CsvLog::Open(const std::string& path, const std::vector<std::string>& colum
   pending_.clear();
   for (size_t i = 0; i < columns.size(); ++i) pending_ += (i ? "," : "") + columns[i];
   pending_ += '\n';
+  Flush();  // the header at once: a run killed before its first flush still names its columns
 }
 
 void CsvLog::Row(const std::vector<double>& values) {
@@ -44,7 +49,11 @@ void CsvLog::Row(const std::vector<double>& values) {
     pending_.append(buffer, result.ptr);
   }
   pending_ += '\n';
-  if (pending_.size() >= kChunkBytes) Flush();
+  // Reading the clock costs tens of ns, against a control step's tens of us.
+  if (pending_.size() >= kChunkBytes ||
+      std::chrono::steady_clock::now() - last_flush_ >
+          std::chrono::duration<double>(kFlushSeconds))
+    Flush();
 }
 
 void CsvLog::Flush() {
@@ -60,6 +69,7 @@ void CsvLog::Flush() {
     left -= static_cast<size_t>(n);
   }
   pending_.clear();
+  last_flush_ = std::chrono::steady_clock::now();
 }
 
 void CsvLog::Close() {
@@ -70,13 +80,11 @@ void CsvLog::Close() {
   } catch (const std::exception& e) {
     error = e.what();
   }
-  std::fclose(file_);
+  if (std::fclose(file_) != 0 && error.empty())
+    error = "cannot write log '" + path_ + "': " + std::strerror(errno);
   file_ = nullptr;
-  if (!error.empty()) {
-    std::remove(temporary_.c_str());
-    return;  // Close() runs in destructors: the loss is reported by the run's summary
-  }
-  if (std::rename(temporary_.c_str(), path_.c_str()) != 0) std::remove(temporary_.c_str());
+  pending_.clear();
+  if (!error.empty()) throw Error(error);
 }
 
 }  // namespace clampsim::sim

@@ -1,6 +1,7 @@
 // The robot's signals: time, joint and motor state, torques, targets, energy, flange position.
 #include <cmath>
 
+#include "common/error.h"
 #include "sim/signals.h"
 #include "sim/simulation.h"
 
@@ -52,6 +53,13 @@ SignalProvider RobotSignals() {
   p.resolve = [](const Simulation& sim, const std::string& name) {
     const std::string base = name.substr(0, name.find('.'));
     const auto [get, width] = Find(base, sim.robot().num_dofs());
+    // A column of NaN says nothing: a controller without a joint target cannot give q_d or e.
+    if (base == "q_d" || base == "e") {
+      const control::JointController* c = sim.controller();
+      if (c && c->target(sim.time()).size() == 0)
+        throw Error("sim:log: '" + name + "': the controller has no joint target q_d (a "
+                    "Cartesian or torque controller); log what it publishes as ctl.<signal>");
+    }
     const std::optional<int> component = ParseComponent(name, width);
     Signal s;
     if (component) {

@@ -117,6 +117,18 @@ struct Simulation::Impl {
   Clock::time_point wall_start;
   Clock::time_point last_progress;
   bool progress_printed = false;
+  // The interrupt watchdog's summary of this run, should a step not end after a signal
+  // (common/interrupt.h): a snapshot, renewed every kSnapshotSeconds of wall time.
+  AbandonAction abandon;
+  Clock::time_point last_snapshot;
+  static constexpr double kSnapshotSeconds = 1.0;
+  void TakeSnapshot(const Simulation& sim) {
+    last_snapshot = Clock::now();
+    if (options.out_dir.empty()) return;
+    abandon.Replace([out = options.out_dir, text = SummaryText(sim)](int signal) {
+      WriteAbandonedSummary(out, text, signal, InterruptGrace());
+    });
+  }
 
   const SimTK::State& state() const {
     return integrator ? integrator->getState() : scene.default_state();
@@ -786,12 +798,22 @@ void Simulation::Step(int64_t n) {
   robot();
   EnsureStarted();
   Impl& im = *impl_;
-  if (!im.integrator) StartIntegrator();
+  const bool first = !im.integrator;
+  if (first) StartIntegrator();
   im.status = RunStatus::kRunning;
+  if (first) {
+    // Until the run ends, its summary says "running": a run killed outright (SIGKILL) is never
+    // mistaken for a finished one.
+    WriteSummary(*this);
+    im.TakeSnapshot(*this);
+  }
   const Clock::time_point start = Clock::now();
   try {
     for (int64_t k = 0; k < n && !im.stop_requested; ++k) {
       StepOnce();
+      if ((im.step & 63) == 0 && Clock::now() - im.last_snapshot >
+                                     std::chrono::duration<double>(Impl::kSnapshotSeconds))
+        im.TakeSnapshot(*this);
       if (im.options.progress && (im.step & 63) == 0) {
         const Clock::time_point now = Clock::now();
         const double wall = std::chrono::duration<double>(now - im.wall_start).count();
@@ -841,13 +863,8 @@ void Simulation::Run() {
 }
 
 void Simulation::Finish(RunStatus status, const std::string& reason) {
-  Impl& im = *impl_;
-  if (im.finished) return;
-  im.finished = true;
-  im.status = status;
-  im.stop_reason = reason;
-  im.log.Close();
-  WriteSummary(*this);
+  if (impl_->finished) return;
+  Conclude(status, reason, 0, -1);
 }
 
 void Simulation::Conclude(RunStatus status, const std::string& reason, int signal,
@@ -858,7 +875,15 @@ void Simulation::Conclude(RunStatus status, const std::string& reason, int signa
   im.stop_reason = reason;
   im.end_signal = signal;
   im.exit_code = exit_code;
-  im.log.Close();
+  try {
+    im.log.Close();
+  } catch (const std::exception& e) {
+    // The rows are lost from here on (a folder removed or a disk full): the run says so.
+    if (status != RunStatus::kInterrupted) im.status = RunStatus::kError;
+    im.stop_reason = reason + "; " + e.what();
+  }
+  OutputWriteLock lock;  // not interleaved with the interrupt watchdog's summary
+  im.abandon.Reset();
   WriteSummary(*this);
 }
 

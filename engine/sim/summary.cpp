@@ -6,6 +6,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/format.h"
 #include "sim/csv_log.h"
 #include "sim/run_guard.h"
 #include "sim/simulation.h"
@@ -104,6 +105,25 @@ const char* RunStatusName(RunStatus status) {
 void WriteSummary(const Simulation& sim) {
   const SimulationOptions& o = sim.options();
   if (o.out_dir.empty()) return;
+  WriteFileAtomically((std::filesystem::path(o.out_dir) / "summary.json").string(),
+                      SummaryText(sim), "summary");
+}
+
+void WriteAbandonedSummary(const std::string& out_dir, const std::string& snapshot, int signal,
+                           double grace_s) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(snapshot);
+  const double t = j.value("t_end", 0.0);
+  j["status"] = RunStatusName(RunStatus::kInterrupted);
+  j["reason"] = "interrupted by " + SignalName(signal) + "; the step in progress did not end within " +
+                FormatExact(grace_s) + " s, so this summary is the run's state at t = " +
+                FormatExact(t) + " s and log.csv holds its rows up to its last flush";
+  j["signal"] = SignalName(signal);
+  WriteFileAtomically((std::filesystem::path(out_dir) / "summary.json").string(), j.dump(2) + "\n",
+                      "summary");
+}
+
+std::string SummaryText(const Simulation& sim) {
+  const SimulationOptions& o = sim.options();
   nlohmann::ordered_json j;
   j["script"] = o.script;
   j["status"] = RunStatusName(sim.status());
@@ -147,8 +167,7 @@ void WriteSummary(const Simulation& sim) {
   if (!sim.body_parts().empty() || sim.human()) j["iso_ts_15066"] = report::ToJson(sim.iso_report());
   if (!sim.log_path().empty()) j["log"] = sim.log_path();
   j["warnings"] = sim.warnings();
-  WriteFileAtomically((std::filesystem::path(o.out_dir) / "summary.json").string(), j.dump(2) + "\n",
-                      "summary");
+  return j.dump(2) + "\n";
 }
 
 std::string WriteTable(const std::string& out_dir, const std::string& name,
