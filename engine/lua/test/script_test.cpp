@@ -73,7 +73,7 @@ TEST_F(ScriptTest, MissingUrdfNamesTheFile) {
                                    "local sim = clampsim.new{}\n"
                                    "sim:robot('no/such/robot.urdf')\n");
   EXPECT_EQ(RunForError(script),
-            script + ":2: URDF file 'no/such/robot.urdf' not found or not readable");
+            script + ":2: URDF file 'no/such/robot.urdf' not found");
 }
 
 // Tests that a malformed URDF is an error naming the file and urdfdom's reason.
