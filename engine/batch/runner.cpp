@@ -241,13 +241,14 @@ BatchOutcome RunBatch(const Sweep& sweep, const BatchOptions& options) {
     if (const int signal = PendingSignal()) {
       // Each run gets the signal once: it stops at its next control step and writes its
       // summary ("interrupted"); without a marker, a rerun redoes it.
-      for (const Running& r : running) kill(-r.pid, SIGTERM);
+      for (const Running& r : running) kill(-r.pid, signal);
       for (const Running& r : running) waitpid(r.pid, nullptr, 0);
       if (options.progress_bar) std::fprintf(stderr, "\n");
       std::fprintf(stderr,
-                   "clampsim: error: batch interrupted: %zu of %zu runs finished and kept, %zu "
-                   "stopped; rerun the same command to resume\n",
-                   outcome.skipped + finished, runs.size(), running.size());
+                   "clampsim: error: batch interrupted by %s: %zu of %zu runs finished and kept, "
+                   "%zu stopped; rerun the same command to resume\n",
+                   SignalName(signal).c_str(), outcome.skipped + finished, runs.size(),
+                   running.size());
       outcome.signal = signal;
       return outcome;
     }

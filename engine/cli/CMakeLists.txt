@@ -28,6 +28,10 @@ clampsim_add_test(cli_ablation_table_test SOURCES test/ablation_table_test.cpp a
 clampsim_add_test(bad_input_test SOURCES test/bad_input_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(bad_input_test PRIVATE CLAMPSIM_EXE="$<TARGET_FILE:clampsim>")
 add_dependencies(bad_input_test clampsim)
+# Every long-running command under every catchable signal, SIGKILL, and the folder lock.
+clampsim_add_test(signal_matrix_test SOURCES test/signal_matrix_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(signal_matrix_test PRIVATE CLAMPSIM_EXE="$<TARGET_FILE:clampsim>")
+add_dependencies(signal_matrix_test clampsim)
 # A changed table rebuilds the test, so that its cases are discovered again.
 set_source_files_properties(test/bad_input_test.cpp PROPERTIES OBJECT_DEPENDS
                             ${PROJECT_SOURCE_DIR}/tests/bad_input/cases.txt)

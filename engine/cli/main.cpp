@@ -413,14 +413,21 @@ int main(int argc, char** argv) {
       options.render.width = width;
       options.render.height = height;
       options.render.overlays = SplitCommas(overlays);
+      int signal = 0;
       try {
-        clampsim::lua::RunScript(options);
+        signal = clampsim::lua::RunScript(options).signal;
       } catch (...) {
         std::filesystem::remove_all(options.out_dir);
         std::filesystem::remove(temporary);
         throw;
       }
       std::filesystem::remove_all(options.out_dir);  // the unrun summary is of no use
+      if (signal) {  // nothing partial takes the image's or the video's name
+        std::filesystem::remove(temporary);
+        std::fprintf(stderr, "clampsim: render interrupted by %s; %s not written\n",
+                     clampsim::SignalName(signal).c_str(), product.c_str());
+        return clampsim::SignalExitCode(signal);
+      }
       if (!std::filesystem::exists(temporary))
         throw clampsim::Error("render: " + scene + " never called sim:run(): nothing to render");
       clampsim::CommitTemporary(temporary, product, "render");

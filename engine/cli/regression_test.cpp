@@ -91,7 +91,7 @@ int RunRegressionTest(const TestOptions& options) {
   const lua::ScriptOutcome outcome = lua::RunScript(run);  // a script error throws
   const std::string logs = outcome.out_dirs.empty() ? run.out_dir : outcome.out_dirs.front();
   if (outcome.signal) {  // neither a pass nor a failure of the checks: no verdict
-    std::fprintf(stderr, "clampsim test: INTERRUPTED %s by %s; logs in %s (summary.json)\n",
+    std::fprintf(stderr, "clampsim test: %s interrupted by %s: no verdict; logs in %s\n",
                  options.script.c_str(), SignalName(outcome.signal).c_str(), logs.c_str());
     return SignalExitCode(outcome.signal);
   }

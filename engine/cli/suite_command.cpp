@@ -638,7 +638,8 @@ int RunSuite(const SuiteOptions& options) {
       print_done();
     }
   } catch (...) {  // interrupted, or a run could not start or be waited for: stop the others
-    for (const auto& [pid, i] : running) kill(pid, SIGTERM);
+    // The runs get the signal the suite got (their summaries name it), else SIGTERM.
+    for (const auto& [pid, i] : running) kill(pid, PendingSignal() ? PendingSignal() : SIGTERM);
     for (const auto& [pid, i] : running) {
       int status = 0;
       while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}

@@ -19,27 +19,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "process_helpers.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kTimeLimit = 10;  // s: the bound for any case to end
-
-const fs::path kRoot = CLAMPSIM_SOURCE_DIR;
-const std::string kExe = CLAMPSIM_EXE;
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void WriteFile(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-}
+using namespace clampsim::test;  // NOLINT: the process helpers
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
@@ -103,59 +90,11 @@ std::vector<Case> LoadCases() {
   return cases;
 }
 
-struct Result {
-  int exit_code = -1;
-  int signal = 0;  // the signal that ended the process, if one did
-  bool timed_out = false;
-  std::string output;  // stdout and stderr
-};
-
 std::vector<std::string> SplitArgs(const std::string& s) {
   std::vector<std::string> out;
   std::istringstream in(s);
   for (std::string a; in >> a;) out.push_back(a);
   return out;
-}
-
-// Starts the executable with `args` in the source tree, output to `log`.
-pid_t Start(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> all = {kExe};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(kRoot.c_str()) != 0) _exit(126);
-    FILE* f = std::fopen(log.c_str(), "w");
-    if (!f) _exit(126);
-    dup2(fileno(f), STDOUT_FILENO);
-    dup2(fileno(f), STDERR_FILENO);
-    setenv("CI", "1", 1);  // no progress line
-    execv(kExe.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-// Waits for `pid` up to kTimeLimit, then kills it.
-Result Wait(pid_t pid, const fs::path& log) {
-  Result r;
-  const Clock::time_point start = Clock::now();
-  int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::duration<double>(Clock::now() - start).count() > kTimeLimit) {
-      r.timed_out = true;
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-  r.output = ReadFile(log);
-  return r;
 }
 
 // Every CSV file has a header and whole rows of as many numbers; every JSON file parses; no
@@ -268,32 +207,6 @@ TEST(BadInputTable, HoldsAtLeast150NamedCases) {
   }
 }
 
-// The pids of running processes whose command line holds `text`.
-std::vector<pid_t> ProcessesWith(const std::string& text) {
-  std::vector<pid_t> out;
-  for (const fs::directory_entry& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::string cmdline = ReadFile(e.path() / "cmdline");
-    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
-    const std::string stat = ReadFile(e.path() / "stat");
-    const size_t paren = stat.rfind(')');
-    const bool zombie = paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] == 'Z';
-    if (!zombie && cmdline.find(text) != std::string::npos) out.push_back(std::stoi(name));
-  }
-  return out;
-}
-
-// Waits until `path` exists (the run has started stepping), up to kTimeLimit.
-bool WaitFor(const fs::path& path) {
-  const Clock::time_point start = Clock::now();
-  while (!fs::exists(path)) {
-    if (std::chrono::duration<double>(Clock::now() - start).count() > kTimeLimit) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
-}
-
 // A long run that marks, from its first callback, that it is stepping.
 std::string LongRun(const fs::path& started) {
   return "local sim = clampsim.new{duration = clampsim.param('duration', 1000)}\n"
@@ -363,7 +276,7 @@ TEST(Signals, InterruptedSweepStopsItsRunsAndLeavesNoOrphans) {
   const Result r = Wait(pid, log);
   ASSERT_FALSE(r.timed_out) << r.output;
   EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.output;
-  EXPECT_NE(r.output.find("batch interrupted"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("batch interrupted by SIGTERM"), std::string::npos) << r.output;
   EXPECT_TRUE(ProcessesWith(out).empty()) << "runs outlived their sweep";
   for (const char* id : {"0001", "0002"}) {
     const fs::path run = fs::path(out) / "runs" / id;
