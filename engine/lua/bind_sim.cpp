@@ -146,9 +146,7 @@ int l_new(lua_State* L) {
       sim->AddWarning("took over the output folder's lock of " +
                       context.folder_locks.back()->took_over() +
                       ", a run that ended without releasing it (killed)");
-    if (no_output)
-      std::fprintf(stderr, "clampsim: note: %s: out = \"\" writes no files for this simulation\n",
-                   ctx.c_str());
+
     context.sims.push_back(sim);
     context.step_bounds[sim.get()] = {max_integrator_steps, max_step_wall_time};
     NewUserdata<SimPtr>(L, kSimType, sim);

@@ -346,3 +346,84 @@ TEST(Warnings, UnreadSetIsListedInSummary) {
 }
 
 }  // namespace
+
+namespace {
+
+// A stand-in for an external program on PATH: reads `read_bytes` of its input, prints `message`
+// on its standard error and exits with `status`.
+fs::path FakeProgram(const fs::path& bin, const std::string& name, int read_bytes,
+                     const std::string& message, int status) {
+  const fs::path p = bin / name;
+  WriteFile(p, "#!/bin/sh\nhead -c " + std::to_string(read_bytes) + " >/dev/null\necho '" +
+                   message + "' >&2\nexit " + std::to_string(status) + "\n");
+  fs::permissions(p, fs::perms::owner_all);
+  return p;
+}
+
+std::string ShortVideoRun() {
+  return "local sim = clampsim.new{duration = 0.5}\n"
+         "local r = sim:robot('robots/panda/panda.urdf')\n"
+         "r:set_q({0, -math.pi/4, 0, -3*math.pi/4, 0, math.pi/2, math.pi/4})\n"
+         "r:controller('pd_gravity')\n"
+         "sim:log{'t', 'q'}\n"
+         "sim:video{file = 'v.mp4', width = 64, height = 48}\n"
+         "sim:run()\n"
+         "sim:plot{file = 'q.png', y = {'q.1'}}\n";
+}
+
+// Tests that ffmpeg failing (a full disk) or dying at once (a broken pipe) is a named error of
+// the run: ffmpeg's message and the file in the output and in summary.json, status "error",
+// and no partial video under either name; and that a failing gnuplot is named the same way.
+TEST(ChildPrograms, FailuresAreNamedAndLeaveNoPartialFile) {
+  const fs::path tmp = fs::temp_directory_path() / ("clampsim-child-" + std::to_string(getpid()));
+  struct Variant {
+    std::string name;
+    int read_bytes;
+    std::string expect;
+  };
+  for (const Variant& v : {Variant{"disk_full", 20000, "ffmpeg exited with status 1: "
+                                                       "No space left on device"},
+                           Variant{"broken_pipe", 0, "ffmpeg exited with status 1: "
+                                                     "No space left on device"}}) {
+    fs::remove_all(tmp);
+    const fs::path bin = tmp / "bin";
+    fs::create_directories(bin);
+    FakeProgram(bin, "ffmpeg", v.read_bytes, "No space left on device", 1);
+    WriteFile(tmp / "video.lua", ShortVideoRun());
+    const fs::path log = tmp / "output.txt";
+    const std::string path = bin.string() + ":" + std::getenv("PATH");
+    const Result r = Wait(StartProgram({kExe, "run", (tmp / "video.lua").string(), "--out",
+                                        (tmp / "out").string()},
+                                       log, {{"PATH", path}}),
+                          log);
+    EXPECT_EQ(r.signal, 0) << v.name << ": ended by a signal (SIGPIPE?)\n" << r.output;
+    EXPECT_EQ(r.exit_code, 1) << v.name << "\n" << r.output;
+    EXPECT_NE(r.output.find(v.expect), std::string::npos) << v.name << "\n" << r.output;
+    EXPECT_NE(r.output.find("v.mp4"), std::string::npos) << r.output;
+    const nlohmann::json summary =
+        nlohmann::json::parse(ReadFile(tmp / "out" / "summary.json"), nullptr, false);
+    EXPECT_EQ(summary.value("status", ""), "error") << v.name;
+    EXPECT_NE(summary.value("reason", "").find(v.expect), std::string::npos) << summary.dump(2);
+    EXPECT_FALSE(fs::exists(tmp / "out" / "v.mp4")) << v.name;
+    EXPECT_FALSE(fs::exists(tmp / "out" / "v.mp4.part")) << v.name;
+  }
+  // gnuplot failing: the plot is named with gnuplot's message; no image under its name.
+  fs::remove_all(tmp);
+  const fs::path bin = tmp / "bin";
+  fs::create_directories(bin);
+  FakeProgram(bin, "gnuplot", 0, "cannot open output", 2);
+  WriteFile(tmp / "plot.lua", Replace(ShortVideoRun(), "sim:video{file = 'v.mp4', width = 64, height = 48}\n", ""));
+  const fs::path log = tmp / "output.txt";
+  const Result r = Wait(StartProgram({kExe, "run", (tmp / "plot.lua").string(), "--out",
+                                      (tmp / "out").string()},
+                                     log, {{"PATH", bin.string() + ":" + std::getenv("PATH")}}),
+                        log);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("gnuplot exited with status 2: cannot open output"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(tmp / "out" / "q.png"));
+  CheckOutputs(tmp / "out", "gnuplot failure");
+  fs::remove_all(tmp);
+}
+
+}  // namespace

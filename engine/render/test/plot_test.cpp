@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <sstream>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -125,6 +127,95 @@ TEST(Plot, BadRangesAreClearErrors) {
   spec.logy = true;
   spec.yrange = {-1, 10};
   EXPECT_THROW(spec.Validate(), Error);
+}
+
+}  // namespace
+}  // namespace clampsim::render
+
+namespace clampsim::render {
+namespace {
+
+// What a hostile text tries: a line break that would start a command, quotes, a backslash, a
+// system() call, backquotes (command substitution), an @macro and a ';'.
+std::string Hostile(const std::string& marker, const std::string& tag) {
+  return tag + " one\nsystem(\"touch " + marker + "\")\r'q' \"dq\" \\ `touch " + marker +
+         "` @x ; set output '" + marker + "'";
+}
+
+// Tests that no text given to gnuplot runs: every field (title, axis labels, legends, line
+// labels, subplot titles, column names, file names) holds a hostile string, nothing it names
+// is created, the PNG is written, and the text reaches the picture (read back through gnuplot's
+// text terminal) with its line breaks as spaces.
+TEST(Plot, HostileTextsArePlottedAsTextAndNeverRun) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("clampsim plot 'quote' `tick` ;" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string marker = (dir / "ran").string();
+  // A column name with a line break cannot be in a CSV header; the rest of the hostile text can.
+  const std::string column = "f 'q' `touch " + marker + "` ; system(\"touch " + marker + "\") @x";
+  const std::string csv = (dir / "<data ;'`.csv").string();
+  {
+    std::ofstream out(csv);
+    out << "t," << column << "\n0,1\n1,2\n2,1.5\n";
+  }
+  PlotSpec spec;
+  spec.csv = csv;
+  spec.file = (dir / "|plot '`.png").string();
+  spec.x = "t";
+  spec.title = Hostile(marker, "TITLE");
+  spec.xlabel = Hostile(marker, "XLABEL");
+  PlotPanel a;
+  a.y = {column};
+  a.ylabel = Hostile(marker, "YLABEL");
+  a.title = Hostile(marker, "PANEL");
+  a.hlines = {{1.5, Hostile(marker, "HLINE")}};
+  PlotPanel b = a;
+  b.kind = "timeline";
+  b.y2label = Hostile(marker, "Y2LABEL");
+  spec.subplots = {a, b};
+  Plot(spec);
+  EXPECT_FALSE(fs::exists(marker)) << "a text ran as a command";
+  EXPECT_TRUE(fs::exists(spec.file));
+  // The same script on gnuplot's text terminal: the texts are there, as text.
+  std::string script = GnuplotScript(spec);
+  const size_t end = script.find('\n', script.find("set output"));
+  const fs::path plain = fs::temp_directory_path() / ("clampsim_plot_text_" + std::to_string(::getpid()));
+  fs::create_directories(plain);
+  script = "set terminal dumb size 400,80\nset output '" + (plain / "text.txt").string() + "'\n" +
+           script.substr(end + 1);
+  std::ofstream(plain / "text.gp") << script;
+  ASSERT_EQ(std::system(("gnuplot " + (plain / "text.gp").string() + " 2>/dev/null").c_str()), 0);
+  std::ifstream in(plain / "text.txt");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("TITLE one system(\"touch"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("'q' \"dq\""), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("@x ;"), std::string::npos) << text.str();
+  EXPECT_FALSE(fs::exists(marker)) << "a text ran as a command";
+  fs::remove_all(dir);
+  fs::remove_all(plain);
+}
+
+// Tests that a ragged CSV (a row with more or fewer fields than the header) is refused,
+// naming the line, instead of being drawn with shifted columns.
+TEST(Plot, RaggedCsvIsRefusedNamingTheLine) {
+  const std::string csv = (fs::temp_directory_path() /
+                           ("clampsim_ragged_" + std::to_string(::getpid()) + ".csv")).string();
+  std::ofstream(csv) << "t,a,b\n0,1,2\n1,2\n2,3,4\n";
+  PlotSpec spec;
+  spec.csv = csv;
+  spec.file = csv + ".png";
+  spec.y = {"a"};
+  try {
+    Plot(spec);
+    ADD_FAILURE() << "a ragged CSV was plotted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3 has 2 fields for the header's 3 columns"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(spec.file));
+  std::remove(csv.c_str());
 }
 
 }  // namespace
