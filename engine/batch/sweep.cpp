@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,7 +28,10 @@ std::string ValueText(lua_State* L, int index, const std::string& where) {
     case LUA_TSTRING: return lua_tostring(L, index);
     case LUA_TNUMBER: {
       if (lua_isinteger(L, index)) return std::to_string(lua_tointeger(L, index));
-      return FormatExact(lua_tonumber(L, index));
+      const double v = lua_tonumber(L, index);
+      // Checked before any run: "nan" would reach every run as text.
+      if (!std::isfinite(v)) throw Error(where + " = " + FormatExact(v) + ": not a finite number");
+      return FormatExact(v);
     }
     default:
       throw Error(where + ": expected a number, string or boolean, got " +

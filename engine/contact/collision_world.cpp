@@ -200,10 +200,11 @@ Shape Shape::Plane() {
   s.type = ShapeType::kPlane;
   return s;
 }
-Shape Shape::Mesh(const std::string& path) {
+Shape Shape::Mesh(const std::string& path, double shell_thickness) {
   Shape s;
   s.type = ShapeType::kMesh;
   s.mesh_path = path;
+  s.shell_thickness = shell_thickness;
   return s;
 }
 
@@ -411,7 +412,7 @@ int CollisionWorld::Add(const Shape& shape, int group, const Eigen::Isometry3d& 
       break;
     }
     case ShapeType::kMesh: {
-      mesh = geometry::LoadMesh(shape.mesh_path);
+      mesh = MakeShapeMesh(shape);
       if (mesh.triangles.empty())
         throw Error("mesh '" + shape.mesh_path + "' has no faces");
       geom = dCreateTriMesh(space, impl_->AddMeshData(mesh), nullptr, nullptr, nullptr);

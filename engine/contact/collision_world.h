@@ -33,13 +33,16 @@ struct Shape {
   // Box: full side lengths; sphere: (r); capsule and cylinder: (r, length) along the geom's z.
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   std::string mesh_path;  // kMesh: any file assimp reads (STL, OBJ, DAE ...)
+  // kMesh: 0 for a closed solid; > 0 makes an open surface a shell of this thickness, m
+  // (geometry::ThickenShell).
+  double shell_thickness = 0;
   // Planes fill z < 0 of their frame: the frame's z axis is the outward normal.
   static Shape Box(double lx, double ly, double lz);
   static Shape Sphere(double r);
   static Shape Capsule(double r, double length);
   static Shape Cylinder(double r, double length);
   static Shape Plane();
-  static Shape Mesh(const std::string& path);
+  static Shape Mesh(const std::string& path, double shell_thickness = 0);
 };
 
 struct ContactPatch {

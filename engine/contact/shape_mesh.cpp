@@ -29,6 +29,8 @@ geometry::TriangleMesh MakeShapeMesh(const Shape& s, int segments, double plane_
       return m;
     }
     case ShapeType::kMesh:
+      if (s.shell_thickness > 0)
+        return geometry::ThickenShell(geometry::LoadMesh(s.mesh_path), s.shell_thickness);
       return geometry::LoadMesh(s.mesh_path);
   }
   throw Error("unknown shape type");

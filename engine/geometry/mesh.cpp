@@ -15,6 +15,7 @@
 #include <unordered_map>
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -426,6 +427,53 @@ TriangleMesh MakeRoundedCylinder(const Eigen::Vector3d& p0, const Eigen::Vector3
     raw.push_back({radius - e + e * std::cos(alpha), length - e + e * std::sin(alpha)});
   }
   return Revolve(p0, axis, 0.0, CleanProfile(raw, 1e-9 * radius), length, segments_around);
+}
+
+TriangleMesh ThickenShell(const TriangleMesh& surface, double thickness) {
+  if (!(thickness > 0) || !std::isfinite(thickness))
+    throw Error("thin shell: thickness must be a positive number of metres");
+  const int n = static_cast<int>(surface.vertices.size());
+  // Each vertex moves by the d that puts every incident face's plane `thickness` behind it
+  // (n_f . d = thickness for each face normal n_f, least squares, smallest d): the wall keeps
+  // its thickness at a sharp edge or corner, where a mean normal would thin it by up to 1/sqrt(3).
+  std::vector<Eigen::Matrix3d> A(n, Eigen::Matrix3d::Zero());
+  std::vector<Eigen::Vector3d> b(n, Eigen::Vector3d::Zero());
+  for (const Eigen::Vector3i& t : surface.triangles) {
+    const Eigen::Vector3d& a = surface.vertices[t(0)];
+    const Eigen::Vector3d w = (surface.vertices[t(1)] - a).cross(surface.vertices[t(2)] - a);
+    if (!(w.norm() > 0)) continue;
+    const Eigen::Vector3d u = w.normalized();
+    for (int k = 0; k < 3; ++k) {
+      A[t(k)] += u * u.transpose();
+      b[t(k)] += thickness * u;
+    }
+  }
+  TriangleMesh out;
+  out.vertices = surface.vertices;
+  for (int i = 0; i < n; ++i) {
+    Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix3d> solver(A[i]);
+    solver.setThreshold(1e-6);
+    Eigen::Vector3d d = solver.solve(b[i]);
+    if (!d.allFinite()) d.setZero();
+    // Nearly opposite faces (a fold) would push the vertex far: no more than 3 thicknesses.
+    if (d.norm() > 3 * thickness) d *= 3 * thickness / d.norm();
+    out.vertices.push_back(surface.vertices[i] - d);
+  }
+  out.triangles = surface.triangles;
+  for (const Eigen::Vector3i& t : surface.triangles)
+    out.triangles.emplace_back(t(0) + n, t(2) + n, t(1) + n);
+  // Boundary edges: directed edges whose reverse no triangle uses.
+  std::map<std::pair<int, int>, int> directed;
+  for (const Eigen::Vector3i& t : surface.triangles)
+    for (int k = 0; k < 3; ++k) ++directed[{t(k), t((k + 1) % 3)}];
+  for (const auto& [edge, count] : directed) {
+    if (directed.count({edge.second, edge.first})) continue;
+    const int a = edge.first, b = edge.second;
+    // The wall runs b -> a on the outer side (its neighbour runs a -> b), a' -> b' inside.
+    out.triangles.emplace_back(b, a, a + n);
+    out.triangles.emplace_back(b, a + n, b + n);
+  }
+  return out;
 }
 
 void Append(TriangleMesh* into, const TriangleMesh& shell) {

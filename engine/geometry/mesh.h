@@ -74,6 +74,13 @@ TriangleMesh MakeRoundedCylinder(const Eigen::Vector3d& p0, const Eigen::Vector3
 // so overlapping shells stay separate closed surfaces.
 void Append(TriangleMesh* into, const TriangleMesh& shell);
 
+// An open surface (a sheet, a shell with holes) made a closed solid of the given thickness:
+// the surface, a copy moved `thickness` against its triangles' normals (area-weighted vertex
+// normals) with its triangles reversed, and a wall joining the two along every boundary edge.
+// The result is closed() when the surface is manifold and oriented and `thickness` is below
+// its curvature radius. Throws clampsim::Error for thickness <= 0 or not finite.
+TriangleMesh ThickenShell(const TriangleMesh& surface, double thickness);
+
 // Generalised winding number of a closed mesh around a point: about 1 inside one outward shell,
 // k inside k overlapping shells, 0 outside. Use >= 0.5 as "inside".
 double WindingNumber(const TriangleMesh& mesh, const Eigen::Vector3d& point);

@@ -218,6 +218,14 @@ int l_human(lua_State* L) {
     if (HasField(L, 2, "fixed_joints")) o.fixed_joints = StringList(L, 2, "fixed_joints", ctx);
     if (lua_getfield(L, 2, "joints") == LUA_TTABLE) {
       const int j = lua_gettop(L);
+      // A list entry ({0.3}) names no coordinate: an error, never silently ignored.
+      for (lua_pushnil(L); lua_next(L, j) != 0; lua_pop(L, 1)) {
+        if (lua_type(L, -2) != LUA_TSTRING) {
+          lua_pop(L, 2);
+          throw Error(ctx + ": joints must be {coordinate = angle}, e.g. {elbow_r = 0.3}; an "
+                            "entry without a coordinate name is not one");
+        }
+      }
       for (const std::string& c : Keys(L, j))
         o.joints[c] = OptNumberField(L, j, c.c_str(), 0, ctx + " joints");
     } else if (!lua_isnil(L, -1)) {

@@ -109,6 +109,10 @@ int l_new(lua_State* L) {
       context.used_sets.insert("integrator");
     }
     o.substeps = SetOr(context, "substeps", OptNumberField(L, 1, "substeps", o.substeps, ctx));
+    // As substeps with an error-controlled integrator is an error, so is accuracy without one.
+    if (o.integrator == "fixed" && (HasField(L, 1, "accuracy") || context.sets.count("accuracy")))
+      throw Error(ctx + ": accuracy applies to the error-controlled integrators only; "
+                        "integrator = 'fixed' takes substeps instead");
     // The default bound leaves room for the fixed integrator's substeps (each one a step).
     if (!steps_given && std::isfinite(o.substeps))
       max_integrator_steps = std::max(max_integrator_steps, 2 * o.substeps);

@@ -1,6 +1,8 @@
+#include <cmath>
 #include <filesystem>
 
 #include "common/data_path.h"
+#include "common/format.h"
 #include "lua/bindings.h"
 #include "lua/lua_util.h"
 
@@ -22,11 +24,27 @@ int l_param(lua_State* L) {
       context.used_sets.insert(name);
       context.parameters[name] = it->second;
       const std::string& text = it->second;
-      if (lua_stringtonumber(L, text.c_str()) == 0) {
-        if (text == "true" || text == "false")
-          lua_pushboolean(L, text == "true");
-        else
-          lua_pushstring(L, text.c_str());
+      const std::string what = "--set " + name + "=" + text;
+      // The default says the parameter's type: a value of another type, or a number that is
+      // not finite, never reaches the script.
+      const int default_type = lua_type(L, 2);
+      if (lua_stringtonumber(L, text.c_str()) != 0) {
+        if (!std::isfinite(lua_tonumber(L, -1)))
+          throw Error(what + ": not a finite number");
+        if (default_type == LUA_TBOOLEAN)
+          throw Error(what + ": expected true or false (the script's default is a boolean)");
+      } else if (text == "true" || text == "false") {
+        if (default_type == LUA_TNUMBER)
+          throw Error(what + ": expected a number (the script's default is " +
+                      FormatExact(lua_tonumber(L, 2)) + ")");
+        lua_pushboolean(L, text == "true");
+      } else {
+        if (default_type == LUA_TNUMBER)
+          throw Error(what + ": expected a number (the script's default is " +
+                      FormatExact(lua_tonumber(L, 2)) + ")");
+        if (default_type == LUA_TBOOLEAN)
+          throw Error(what + ": expected true or false (the script's default is a boolean)");
+        lua_pushstring(L, text.c_str());
       }
       return 1;
     }

@@ -5,6 +5,9 @@
 #include <fstream>
 #include <limits>
 
+#include "common/format.h"
+#include "contact/shape_mesh.h"
+#include "geometry/mesh.h"
 #include "lua/bindings.h"
 #include "lua/data_chunk.h"
 #include "lua/lua_util.h"
@@ -92,7 +95,24 @@ contact::Shape ReadShape(lua_State* L, int index, const std::string& where) {
     const std::string path = ResolvePath(L, OptStringField(L, index, "mesh", "", where));
     // Checked here so the error names the script line that gave the file.
     if (!std::filesystem::exists(path)) throw Error("mesh file '" + path + "' not found");
-    shape = contact::Shape::Mesh(path);
+    const double thickness =
+        HasField(L, index, "thin_shell")
+            ? OptRangeField(L, index, "thin_shell", 0, 0, 1, true, where + ": thin_shell (m)")
+            : 0.0;
+    shape = contact::Shape::Mesh(path, thickness);
+    // Contact needs a solid: ODE's depths and the monitor's inside tests assume a watertight
+    // surface. An open one is refused, unless given a thickness as a shell.
+    const geometry::MeshCheck check = geometry::CheckMesh(contact::MakeShapeMesh(shape));
+    if (!check.closed()) {
+      throw Error(where + ": mesh '" + path + "'" +
+                  (thickness > 0 ? " thickened to a " + FormatExact(thickness) + " m shell" : "") +
+                  " is not a closed solid: " + std::to_string(check.boundary_edges) +
+                  " open edges, " + std::to_string(check.nonmanifold_edges) +
+                  " non-manifold edges, " + std::to_string(check.inconsistent_edges) +
+                  " flipped edges, " + std::to_string(check.degenerate_triangles) +
+                  " degenerate triangles; repair it" +
+                  (thickness > 0 ? "" : ", or give thin_shell = THICKNESS (m) to use it as a shell"));
+    }
     ++shapes;
   }
   if (shapes != 1)
@@ -105,7 +125,7 @@ contact::EnvironmentPart ReadPart(lua_State* L, int index, const std::string& ct
   index = lua_absindex(L, index);
   if (!lua_istable(L, index)) throw Error(ctx + ": each part must be a table");
   CheckKeys(L, index,
-            {"name", "box", "sphere", "cylinder", "capsule", "plane", "mesh", "pose", "material"},
+            {"name", "box", "sphere", "cylinder", "capsule", "plane", "mesh", "thin_shell", "pose", "material"},
             ctx);
   contact::EnvironmentPart part;
   part.name = OptStringField(L, index, "name", "", ctx);
@@ -156,7 +176,7 @@ scene::BodyPartDatabase LoadBodyPartDatabase(lua_State* L, const std::string& pa
     const std::string where = path + ": items[" + std::to_string(i) + "]";
     CheckKeys(L, -1,
               {"name", "size_min", "size_max", "f_max", "region", "source", "box", "sphere",
-               "cylinder", "capsule", "mesh", "area", "face_areas"},
+               "cylinder", "capsule", "mesh", "thin_shell", "area", "face_areas"},
               where);
     scene::BodyPartItem item;
     item.name = OptStringField(L, -1, "name", "", where);

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <cmath>
 #include <functional>
+#include <map>
 
 #include <Eigen/Eigenvalues>
 #include <sstream>
@@ -204,6 +205,19 @@ RobotDescription LoadUrdf(const std::string& path) {
     throw Error("URDF file '" + path + "' is malformed: " +
                 (handler.messages.empty() ? std::string("urdfdom rejected it")
                                           : handler.messages));
+  }
+
+  // A tree: each link the child of one joint at most. urdfdom keeps the last parent of a link
+  // with two, and the walk below would then reach it twice, under duplicated names.
+  std::map<std::string, std::vector<std::string>> parents;  // child link -> its joints
+  for (const auto& [name, joint] : model->joints_) parents[joint->child_link_name].push_back(name);
+  for (const auto& [child, joints] : parents) {
+    if (joints.size() < 2) continue;
+    std::string names;
+    for (const std::string& j : joints) names += (names.empty() ? "'" : ", '") + j + "'";
+    throw Error("URDF '" + path + "': link '" + child + "' is the child of " +
+                std::to_string(joints.size()) + " joints (" + names +
+                "): a robot's links form a tree, each link with one parent joint");
   }
 
   RobotDescription robot;

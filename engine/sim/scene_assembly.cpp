@@ -210,6 +210,15 @@ void SceneAssembly::CheckInitialOverlaps(const std::vector<contact::PairReport>&
   }
   for (const contact::PairReport& r : contacts) {
     for (const BodyPartSpec& b : body_parts_) {
+      // Inside a robot link from the start (a part left without a pose at the origin, in the
+      // base): the contact force would be a start-up transient, not an experiment.
+      if (r.part == b.name && r.depth > b.overlap_tolerance) {
+        std::ostringstream msg;
+        msg << "body part '" << b.name << "' overlaps the robot's '" << r.link << "' by "
+            << r.depth * 1e3 << " mm at the start (tolerance " << b.overlap_tolerance * 1e3
+            << " mm): give it a pose clear of the robot";
+        throw Error(msg.str());
+      }
       if (b.fixed || r.link != b.name || r.depth <= b.overlap_tolerance) continue;
       std::ostringstream msg;
       msg << "body part '" << b.name << "' overlaps '" << r.part << "' by " << r.depth * 1e3

@@ -199,6 +199,37 @@ TEST(MeshTest, DeletedTriangleLeavesBoundaryEdges) {
   EXPECT_FALSE(check.closed());
 }
 
+// Shows: an open surface thickened into a shell is a closed, outward solid whose volume is its
+// area times the thickness: a flat square sheet exactly (a slab), an open box (no lid) to the
+// first order in the thickness (the walls' inner faces are smaller by the corners' overlaps).
+TEST(MeshTest, ThickenedOpenSurfaceIsAClosedSolidOfItsThickness) {
+  TriangleMesh sheet;
+  sheet.vertices = {{0, 0, 0}, {0.2, 0, 0}, {0.2, 0.1, 0}, {0, 0.1, 0}};
+  sheet.triangles = {{0, 1, 2}, {0, 2, 3}};
+  EXPECT_EQ(CheckMesh(sheet).boundary_edges, 4);
+  const MeshCheck slab = CheckMesh(ThickenShell(sheet, 0.005));
+  EXPECT_TRUE(slab.outward()) << Describe(slab);
+  EXPECT_NEAR(slab.volume, 0.2 * 0.1 * 0.005, 1e-12);
+
+  TriangleMesh box = MakeBox(Eigen::Vector3d(0.3, 0.3, 0.3));
+  // The lid: the two triangles whose vertices all lie at z = +0.15.
+  std::vector<Eigen::Vector3i> kept;
+  for (const Eigen::Vector3i& t : box.triangles) {
+    bool lid = true;
+    for (int k = 0; k < 3; ++k) lid = lid && box.vertices[t(k)].z() > 0.149;
+    if (!lid) kept.push_back(t);
+  }
+  box.triangles = kept;
+  ASSERT_EQ(CheckMesh(box).boundary_edges, 4);
+  const double t = 0.002;
+  const MeshCheck cup = CheckMesh(ThickenShell(box, t));
+  EXPECT_TRUE(cup.outward()) << Describe(cup);
+  const double area = 5 * 0.3 * 0.3;
+  EXPECT_NEAR(cup.volume, area * t, 0.05 * area * t);
+  EXPECT_THROW(ThickenShell(sheet, 0), Error);
+  EXPECT_THROW(ThickenShell(sheet, std::nan("")), Error);
+}
+
 // Shows: separate shells are counted, and a shell turned inside out is caught by its negative
 // volume even though each shell on its own is consistently oriented.
 TEST(MeshTest, ShellsAreCountedAndInwardShellIsDetected) {
