@@ -812,8 +812,13 @@ void Simulation::Step(int64_t n) {
     for (int64_t k = 0; k < n && !im.stop_requested; ++k) {
       StepOnce();
       if ((im.step & 63) == 0 && Clock::now() - im.last_snapshot >
-                                     std::chrono::duration<double>(Impl::kSnapshotSeconds))
+                                     std::chrono::duration<double>(Impl::kSnapshotSeconds)) {
+        // A folder removed under a running run: its rows would go to a deleted file.
+        if (!im.options.out_dir.empty() && !std::filesystem::is_directory(im.options.out_dir))
+          throw Error("the output folder '" + im.options.out_dir +
+                      "' was removed during the run, at t = " + FormatExact(time()) + " s");
         im.TakeSnapshot(*this);
+      }
       if (im.options.progress && (im.step & 63) == 0) {
         const Clock::time_point now = Clock::now();
         const double wall = std::chrono::duration<double>(now - im.wall_start).count();
@@ -884,7 +889,13 @@ void Simulation::Conclude(RunStatus status, const std::string& reason, int signa
   }
   OutputWriteLock lock;  // not interleaved with the interrupt watchdog's summary
   im.abandon.Reset();
-  WriteSummary(*this);
+  try {
+    WriteSummary(*this);
+  } catch (const std::exception& e) {
+    // The reason the run ended comes first; that its summary is lost, second.
+    if (im.status == RunStatus::kCompleted) throw;
+    throw Error(im.stop_reason + "; and " + e.what());
+  }
 }
 
 RunStatus Simulation::status() const { return impl_->status; }

@@ -272,4 +272,21 @@ TEST(FolderLock, SecondRunIntoALiveFolderIsRefused) {
   fs::remove_all(dir);
 }
 
+// Tests that an output folder removed under a running run ends it as an error that says so,
+// within a few seconds (the check runs with the summary's snapshot, every second of wall time).
+TEST(OutputFolder, RemovedMidRunEndsTheRunAsAnError) {
+  const fs::path dir = fs::temp_directory_path() / ("clampsim-removed-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  WriteFile(dir / "script.lua", LongRun(dir / "started"));
+  const fs::path log = dir / "output.txt";
+  const pid_t pid = Start(RunArgs(dir), log);
+  ASSERT_TRUE(WaitFor(dir / "started")) << ReadFile(log);
+  fs::remove_all(dir / "out");
+  const Result r = Wait(pid, log);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("was removed during the run"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
 }  // namespace
