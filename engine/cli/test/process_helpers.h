@@ -119,4 +119,16 @@ inline bool WaitFor(const fs::path& path) {
   return true;
 }
 
+// A run that steps for ever (until signalled), logging every step, and marks from its first
+// callback that it is stepping.
+inline std::string LongRun(const fs::path& started) {
+  return "local sim = clampsim.new{duration = clampsim.param('duration', 1000)}\n"
+         "local r = sim:robot('robots/panda/panda.urdf')\n"
+         "r:set_q({0, -math.pi/4, 0, -3*math.pi/4, 0, math.pi/2, math.pi/4})\n"
+         "r:controller('pd_gravity')\n"
+         "sim:log{'t', 'q', 'tau_J'}\n"
+         "sim:at(0.01, function() io.open('" + started.string() + "', 'w'):close() end)\n"
+         "sim:run()\n";
+}
+
 }  // namespace clampsim::test

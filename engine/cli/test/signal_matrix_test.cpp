@@ -24,16 +24,6 @@ using namespace clampsim::test;  // NOLINT: the process helpers
 
 constexpr double kEndWithin = 1.0;  // s after the signal (the bound)
 
-// A run that steps for ever (until signalled), logging every step, and marks that it steps.
-std::string LongRun(const fs::path& started) {
-  return "local sim = clampsim.new{duration = clampsim.param('duration', 1000)}\n"
-         "local r = sim:robot('robots/panda/panda.urdf')\n"
-         "r:set_q({0, -math.pi/4, 0, -3*math.pi/4, 0, math.pi/2, math.pi/4})\n"
-         "r:controller('pd_gravity')\n"
-         "sim:log{'t', 'q', 'tau_J'}\n"
-         "sim:at(0.01, function() io.open('" + started.string() + "', 'w'):close() end)\n"
-         "sim:run()\n";
-}
 
 // The clamp oracle over more configurations than a day has seconds.
 std::string OracleRun(const fs::path& started) {
