@@ -1,5 +1,7 @@
 // The contact law against its closed forms and invariants, and ODE collision patches against
 // analytic geometry: sphere and box on a plane, mesh against primitive.
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -432,6 +434,39 @@ TEST(CollisionWorldTest, ShippedEnvironmentMeshesAreClosed) {
   const geometry::MeshCheck check = geometry::CheckMesh(wedge);
   EXPECT_TRUE(check.outward()) << geometry::Describe(check);
   EXPECT_NEAR(check.volume, 0.5 * 0.2 * 0.1 * 0.12, 1e-9);
+}
+
+}  // namespace
+}  // namespace clampsim::contact
+
+namespace clampsim::contact {
+namespace {
+
+// Shows: an open sheet made a shell (Shape::Mesh with shell_thickness) touches as the closed
+// box of that thickness does: a sphere 2 mm into a 0.2 m square sheet thickened to 1 cm gets
+// the box primitive's depth and normal. The open sheet itself is no solid (the error that the
+// scene files give for it: engine/lua/scene_files.cpp).
+TEST(ThinShellTest, ThickenedSheetTouchesAsTheBoxOfItsThickness) {
+  const std::filesystem::path sheet =
+      std::filesystem::temp_directory_path() / ("clampsim_sheet_" + std::to_string(::getpid()) + ".obj");
+  std::ofstream(sheet) << "v -0.1 -0.1 0\nv 0.1 -0.1 0\nv 0.1 0.1 0\nv -0.1 0.1 0\nf 1 2 3\nf 1 3 4\n";
+  const double depth = 2e-3, r = 0.05;
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+  X_WS.translation() = Eigen::Vector3d(0.01, -0.02, r - depth);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation().z() = -0.005;
+  CollisionWorld shell, box;
+  shell.Add(Shape::Mesh(sheet.string(), 0.01), 1, Eigen::Isometry3d::Identity());
+  box.Add(Shape::Box(0.2, 0.2, 0.01), 1, X_WB);
+  shell.Add(Shape::Sphere(r), 0, X_WS);
+  box.Add(Shape::Sphere(r), 0, X_WS);
+  const std::vector<ContactPatch> s = shell.Collide(0, 1), b = box.Collide(0, 1);
+  ASSERT_EQ(s.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_NEAR(b[0].depth, depth, 1e-9);
+  EXPECT_NEAR(s[0].depth, b[0].depth, 1e-6);
+  EXPECT_TRUE(s[0].n_W.isApprox(b[0].n_W, 1e-6)) << s[0].n_W.transpose();
+  std::filesystem::remove(sheet);
 }
 
 }  // namespace
