@@ -70,6 +70,7 @@ std::vector<Feature> SeedCentres(const std::vector<Feature>& items, int k, std::
   centres.push_back(items[static_cast<std::size_t>(uniform() * items.size()) % items.size()]);
   std::vector<double> d2(items.size(), INFINITY);
   while (static_cast<int>(centres.size()) < k) {
+    ThrowIfInterrupted();
     double total = 0.0;
     for (std::size_t i = 0; i < items.size(); ++i) {
       d2[i] = std::min(d2[i], (items[i] - centres.back()).squaredNorm());

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "common/error.h"
+#include "common/interrupt.h"
 
 namespace clampsim::clamp {
 namespace {
@@ -256,6 +257,7 @@ std::vector<SurfaceSample> SamplePoissonDisc(const geometry::TriangleMesh& mesh,
     return false;
   };
   for (std::size_t d = 0; d < darts; ++d) {
+    if ((d & 4095) == 0) ThrowIfInterrupted();  // a fine radius throws millions of darts
     const double pick_shell = Uniform(&rng) * total_area;
     const std::size_t s = std::min<std::size_t>(
         std::upper_bound(shell_cumulative.begin(), shell_cumulative.end(), pick_shell) -

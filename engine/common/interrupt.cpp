@@ -11,6 +11,8 @@
 #include <mutex>
 #include <thread>
 
+#include "common/format.h"
+
 namespace clampsim {
 namespace {
 
@@ -53,9 +55,9 @@ void Watchdog() {
     }
   }
   std::fprintf(stderr,
-               "clampsim: interrupted by %s; the step in progress did not end within %.2f s, so "
+               "clampsim: interrupted by %s; the step in progress did not end within %s s, so "
                "the process ends with the outputs written so far\n",
-               SignalName(signal).c_str(), grace.load());
+               SignalName(signal).c_str(), FormatExact(grace.load()).c_str());
   std::fflush(stderr);
   std::fflush(stdout);
   _exit(SignalExitCode(signal));

@@ -1,5 +1,5 @@
 // The signal matrix: every long-running command (run, test, batch, render --video, the clamp
-// oracle, suite) under SIGINT, SIGTERM, SIGHUP, two SIGTERMs 10 ms apart and `timeout 2`. Each
+// oracle, suite, an OBB-tree build) under SIGINT, SIGTERM, SIGHUP, two SIGTERMs 10 ms apart and `timeout 2`. Each
 // must end within 1 s of the signal with the exit code 128 + signal, whole log rows, a summary
 // that names the ending, and no file left under a temporary name. Under SIGKILL a run leaves
 // whole rows and a summary that says "running". And an output folder in use is refused.
@@ -43,6 +43,7 @@ struct Command {
   std::string name;
   // The command line, given the case's folder; the script is {dir}/script.lua.
   std::vector<std::string> (*args)(const fs::path& dir);
+  // The script, which marks `started`; none: the command has started after kStartup.
   std::string (*script)(const fs::path& started);
   // The run folder whose summary.json must name the ending ("" for none: render's message).
   std::string run_dir;
@@ -62,6 +63,11 @@ std::vector<std::string> VideoArgs(const fs::path& d) {
   return {"render", (d / "script.lua").string(), "--video", (d / "out" / "v.mp4").string(),
           "--width", "160", "--height", "120"};
 }
+// A fine OBB tree of a Panda link, uncached: minutes of sampling and clustering.
+std::vector<std::string> ObbTreeArgs(const fs::path&) {
+  return {"obbtree", "robots/panda/meshes/panda_link7.stl", "--r-fine", "0.0003", "--no-cache"};
+}
+constexpr auto kStartup = std::chrono::milliseconds(700);
 std::vector<std::string> SuiteArgs(const fs::path& d) {
   WriteFile(d / "scripts" / "long.lua", ReadFile(d / "script.lua"));
   WriteFile(d / "scripts" / "report_spec.json",
@@ -78,6 +84,7 @@ const std::vector<Command>& Commands() {
       {"render_video", VideoArgs, LongRun, ""},
       {"oracle", RunArgs, OracleRun, "out"},
       {"suite", SuiteArgs, LongRun, "out/long"},
+      {"obbtree", ObbTreeArgs, nullptr, ""},
   };
   return commands;
 }
@@ -142,13 +149,16 @@ TEST_P(SignalMatrix, EndsInWholeOutputsNamingTheSignal) {
                        ("clampsim-signals-" + std::to_string(getpid())) / (c.name + "-" + d.name);
   fs::remove_all(dir);
   fs::create_directories(dir / "out");
-  WriteFile(dir / "script.lua", c.script(dir / "started"));
+  if (c.script) WriteFile(dir / "script.lua", c.script(dir / "started"));
   const fs::path log = dir / "output.txt";
   std::vector<std::string> argv = c.args(dir);
   argv.insert(argv.begin(), kExe);
   if (d.timeout) argv.insert(argv.begin(), {"timeout", "2"});
   const pid_t pid = StartProgram(argv, log);
-  ASSERT_TRUE(WaitFor(dir / "started")) << ReadFile(log);
+  if (c.script)
+    ASSERT_TRUE(WaitFor(dir / "started")) << ReadFile(log);
+  else
+    std::this_thread::sleep_for(kStartup);
   Clock::time_point signalled;
   if (d.timeout) {
     // timeout signals at 2 s after its start; the case measures from the marker's age.
@@ -178,6 +188,8 @@ TEST_P(SignalMatrix, EndsInWholeOutputsNamingTheSignal) {
     EXPECT_EQ(r.exit_code, 128 + d.signal) << r.output;
     EXPECT_NE(r.output.find("interrupted by " + SignalText(d.signal)), std::string::npos)
         << r.output;
+    // Each of these commands stops by itself; the watchdog is for steps that cannot.
+    EXPECT_EQ(r.output.find("did not end within"), std::string::npos) << r.output;
   }
   CheckFiles(dir / "out", c.name + " " + d.name);
   if (!c.run_dir.empty()) {
@@ -186,7 +198,7 @@ TEST_P(SignalMatrix, EndsInWholeOutputsNamingTheSignal) {
                                      << ReadFile(log);
     EXPECT_EQ(summary.value("status", ""), "interrupted") << ReadFile(dir / c.run_dir / "summary.json");
     EXPECT_EQ(summary.value("signal", ""), SignalText(d.signal));
-  } else {
+  } else if (c.name == "render_video") {
     EXPECT_FALSE(fs::exists(dir / "out" / "v.mp4")) << "a partial video took the final name";
   }
   fs::remove_all(dir);
@@ -197,7 +209,7 @@ std::string MatrixName(const testing::TestParamInfo<std::tuple<size_t, size_t>>&
 }
 
 INSTANTIATE_TEST_SUITE_P(Commands, SignalMatrix,
-                         testing::Combine(testing::Range<size_t>(0, 6), testing::Range<size_t>(0, 5)),
+                         testing::Combine(testing::Range<size_t>(0, 7), testing::Range<size_t>(0, 5)),
                          MatrixName);
 
 // Tests that SIGKILL, which nothing can catch, leaves whole rows and a summary "running", and
@@ -276,6 +288,35 @@ TEST(OutputFolder, RemovedMidRunEndsTheRunAsAnError) {
   ASSERT_FALSE(r.timed_out) << r.output;
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("was removed during the run"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+// Tests the watchdog: a run whose step cannot end (a callback blocked in a program that takes
+// 5 s) still ends within 1 s of SIGTERM, with its summary "interrupted" from the run's last
+// snapshot, saying why, and whole log rows.
+TEST(SignalWatchdog, EndsAStuckStepWithTheRunsSummary) {
+  const fs::path dir = fs::temp_directory_path() / ("clampsim-stuck-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  std::string script = LongRun(dir / "started");
+  script.insert(script.find("sim:run()"), "sim:at(0.5, function() os.execute('sleep 5') end)\n");
+  WriteFile(dir / "script.lua", script);
+  const fs::path log = dir / "output.txt";
+  const pid_t pid = Start(RunArgs(dir), log);
+  ASSERT_TRUE(WaitFor(dir / "started")) << ReadFile(log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // inside the blocked callback
+  kill(pid, SIGTERM);
+  const Clock::time_point signalled = Clock::now();
+  const Result r = Wait(pid, log);
+  const double took = std::chrono::duration<double>(Clock::now() - signalled).count();
+  EXPECT_LT(took, kEndWithin);
+  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.output;
+  EXPECT_NE(r.output.find("did not end within 0.5 s"), std::string::npos) << r.output;
+  const nlohmann::json summary = Summary(dir / "out");
+  EXPECT_EQ(summary.value("status", ""), "interrupted");
+  EXPECT_EQ(summary.value("signal", ""), "SIGTERM");
+  EXPECT_NE(summary.value("reason", "").find("did not end within 0.5 s"), std::string::npos)
+      << summary.dump(2);
+  CheckFiles(dir / "out", "stuck step");
   fs::remove_all(dir);
 }
 
