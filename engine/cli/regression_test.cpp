@@ -106,7 +106,17 @@ int RunRegressionTest(const TestOptions& options) {
   // Golden values against the first simulation's summary.json results.
   const fs::path summary_path = fs::path(logs) / "summary.json";
   Json results = Json::object();
-  if (fs::exists(summary_path)) results = ReadJsonObject(summary_path.string(), "summary").value("results", Json::object());
+  if (fs::exists(summary_path)) {
+    const Json summary = ReadJsonObject(summary_path.string(), "summary");
+    results = summary.value("results", Json::object());
+    // A run that did not complete (stopped early, never run) is not a pass, whatever it recorded.
+    const std::string status = summary.value("status", "");
+    ++checks;
+    const std::string check = "the run completed (status " + status + ": " +
+                              summary.value("reason", "") + ")";
+    std::printf("  %-4s %s\n", status == "completed" ? "ok" : "FAIL", check.c_str());
+    if (status != "completed") failures.push_back(check);
+  }
   const bool has_golden = fs::exists(golden_path);
   if (options.update_goldens && !failures.empty() && !options.force) {
     std::fprintf(stderr,
