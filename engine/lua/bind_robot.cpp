@@ -318,6 +318,9 @@ int l_controller(lua_State* L) {
                   "' (known: pd_gravity, joint_impedance, lua, ccic, comparative, "
                   "cartesian_impedance)");
     }
+    if (HasField(L, 3, "q_d"))
+      robot::CheckWithinJointLimits(sim.robot().description(), controller->target(sim.time()),
+                                    ctx + " q_d");
     sim.SetController(std::move(controller));
     NewUserdata<ControllerRef>(L, kControllerType,
                                ControllerRef{*static_cast<SimPtr*>(lua_touserdata(L, 1)),
@@ -337,6 +340,7 @@ int l_ctl_set_target(lua_State* L) {
     control::JointTargetController& c = CheckTargetController(L, "controller:set_target");
     auto* ref = static_cast<ControllerRef*>(lua_touserdata(L, 1));
     const Eigen::VectorXd q = ToVector(L, 2, ref->sim->robot().num_dofs(), "controller:set_target");
+    robot::CheckWithinJointLimits(ref->sim->robot().description(), q, "controller:set_target");
     const double duration = lua_isnoneornil(L, 3) ? 0.0 : CheckFiniteArg(L, 3, "controller:set_target duration");
     CheckRange(duration, 0, std::numeric_limits<double>::max(), false, "controller:set_target duration (s)");
     c.SetTarget(q, ref->sim->time(), duration);

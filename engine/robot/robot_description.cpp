@@ -380,4 +380,18 @@ DriveParams RigidDriveParams(const RobotDescription& description) {
   return drive;
 }
 
+void CheckWithinJointLimits(const RobotDescription& robot, const Eigen::VectorXd& q,
+                            const std::string& what) {
+  for (int i = 0; i < robot.num_dofs() && i < q.size(); ++i) {
+    const JointDescription& j = robot.movable_joint(i);
+    const char* unit = j.type == JointType::kPrismatic ? " m" : " rad";
+    if (!std::isfinite(q(i)))
+      throw Error(what + ": joint '" + j.name + "' = " + FormatExact(q(i)) + " is not a number");
+    if (q(i) < j.q_min || q(i) > j.q_max)
+      throw Error(what + ": joint '" + j.name + "' = " + FormatExact(q(i)) + unit +
+                  " is outside its URDF limits [" + FormatExact(j.q_min) + ", " +
+                  FormatExact(j.q_max) + "]" + unit);
+  }
+}
+
 }  // namespace clampsim::robot

@@ -90,6 +90,13 @@ std::string CollisionPrimitivesPath(const std::string& mesh_path);
 // inertial this simulator does not support.
 RobotDescription LoadUrdf(const std::string& path);
 
+// Throws Error naming the joint, its value and its URDF limits when q (one value per movable
+// joint) is not finite or lies outside a joint's [q_min, q_max]: a target beyond a stop holds
+// the arm on the stop, which no experiment means. `what` names the target ("robot:controller
+// q_d").
+void CheckWithinJointLimits(const RobotDescription& robot, const Eigen::VectorXd& q,
+                            const std::string& what);
+
 // Where a robot's drive parameters are looked for when a script names none: flexible.lua next
 // to its URDF (robots/panda/flexible.lua for robots/panda/panda.urdf).
 std::string DefaultDriveParamsPath(const std::string& urdf_path);
