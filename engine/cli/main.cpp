@@ -344,6 +344,9 @@ int main(int argc, char** argv) {
   plot->add_option("--xrange", plot_xrange, "x range LO,HI (an empty end is open)");
   plot->add_option("--yrange", plot_yrange, "y range LO,HI");
   plot->add_option("--y2range", plot_y2range, "Second y axis range LO,HI");
+  plot->add_option("--group", plot_spec.group,
+                   "Column whose values split the rows into curves, e.g. a sweep parameter");
+  plot->add_flag("--markers", plot_spec.markers, "A marker at every point");
   plot->add_flag("--logx", plot_spec.logx, "Log scale on x");
   plot->add_flag("--logy", plot_spec.logy, "Log scale on y");
   plot->add_option("--subplot", plot_subplots,

@@ -9,11 +9,13 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 
 #include "common/atomic_file.h"
 #include "common/child_process.h"
 #include "common/error.h"
+#include "common/format.h"
 
 namespace clampsim::render {
 namespace {
@@ -149,20 +151,24 @@ std::vector<std::string> CsvHeader(const std::string& path) {
 
 namespace {
 
-// A ragged table would be drawn with its columns shifted: refused, naming the first bad line.
-void CheckCsvRows(const std::string& path, size_t columns) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // the header
-  for (size_t number = 2; std::getline(in, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const size_t fields = 1 + static_cast<size_t>(std::count(line.begin(), line.end(), ','));
-    if (fields != columns)
-      throw Error("plot: CSV '" + path + "' line " + std::to_string(number) + " has " +
-                  std::to_string(fields) + " fields for the header's " + std::to_string(columns) +
-                  " columns");
+// A CSV line's fields: commas outside double quotes separate them; "" inside is a quote.
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      fields.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
   }
+  return fields;
 }
 
 // One panel's commands and its plot line; `ix` and `index` look columns up.
@@ -258,6 +264,124 @@ void WritePanel(const PlotSpec& spec, const PlotPanel& panel, int ix,
 
 }  // namespace
 
+std::vector<std::vector<std::string>> CsvRows(const std::string& path, size_t columns) {
+  std::ifstream in(path);
+  if (!in) throw Error("plot: cannot read CSV '" + path + "'");
+  std::string line;
+  std::getline(in, line);  // the header
+  std::vector<std::vector<std::string>> rows;
+  for (size_t number = 2; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    rows.push_back(SplitCsvLine(line));
+    // A ragged table would be drawn with its columns shifted: refused, naming the line.
+    if (rows.back().size() != columns)
+      throw Error("plot: CSV '" + path + "' line " + std::to_string(number) + " has " +
+                  std::to_string(rows.back().size()) + " fields for the header's " +
+                  std::to_string(columns) + " columns");
+  }
+  return rows;
+}
+
+namespace {
+
+bool ParseNumber(const std::string& text, double* v) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  *v = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(*v);
+}
+
+}  // namespace
+
+GroupedCurves GroupCurves(const PlotSpec& spec) {
+  if (spec.y.size() != 1 || !spec.y2.empty() || !spec.subplots.empty())
+    throw Error("plot --group: give exactly one --y column, and no --y2 or --subplot");
+  const std::vector<std::string> cols = CsvHeader(spec.csv);
+  auto index = [&](const std::string& name, const char* what) {
+    for (size_t i = 0; i < cols.size(); ++i)
+      if (cols[i] == name) return i;
+    std::string known;
+    for (const std::string& c : cols) known += (known.empty() ? "" : ", ") + c;
+    throw Error(std::string("plot ") + what + ": no column '" + name + "' in '" + spec.csv +
+                "' (columns: " + known + ")");
+  };
+  const size_t ix = index(spec.x, "--x"), iy = index(spec.y[0], "--y"),
+               ig = index(spec.group, "--group");
+  std::map<std::string, std::vector<std::pair<double, double>>> groups;
+  GroupedCurves out;
+  for (const std::vector<std::string>& row : CsvRows(spec.csv, cols.size())) {
+    double x = 0, y = 0;
+    if (!ParseNumber(row[ix], &x) || !ParseNumber(row[iy], &y)) {
+      ++out.left_out;
+      continue;
+    }
+    groups[row[ig]].emplace_back(x, y);
+  }
+  if (groups.empty())
+    throw Error("plot --group: no row of '" + spec.csv + "' has numbers in both '" + spec.x +
+                "' and '" + spec.y[0] + "'");
+  // Numeric group values in numeric order, else in text order.
+  std::vector<std::string> names;
+  for (const auto& [name, points] : groups) names.push_back(name);
+  bool numeric = true;
+  double ignored = 0;
+  for (const std::string& n : names) numeric = numeric && ParseNumber(n, &ignored);
+  if (numeric)
+    std::sort(names.begin(), names.end(), [](const std::string& a, const std::string& b) {
+      return std::strtod(a.c_str(), nullptr) < std::strtod(b.c_str(), nullptr);
+    });
+  for (const std::string& n : names) {
+    std::vector<std::pair<double, double>>& points = groups[n];
+    std::sort(points.begin(), points.end());
+    out.curves.emplace_back(n, points);
+  }
+  return out;
+}
+
+namespace {
+
+// --group: one curve per value of the group column, from a data file of blocks (gnuplot's
+// `index`), each sorted by x.
+std::string GroupedScript(const PlotSpec& spec, const std::string& data) {
+  const GroupedCurves grouped = GroupCurves(spec);
+  std::ofstream out(data);
+  for (const auto& [name, points] : grouped.curves) {
+    for (const auto& [x, y] : points) out << FormatExact(x) << "," << FormatExact(y) << "\n";
+    out << "\n\n";
+  }
+  if (!out) throw Error("plot --group: cannot write the grouped data '" + data + "'");
+  std::ostringstream g;
+  g << "set terminal pngcairo size " << spec.width << "," << spec.height
+    << " enhanced font 'Sans,10'\n"
+    << "set output " << QuotePath(TemporaryPlotPath(spec.file)) << "\n"
+    << "set datafile separator ','\nset grid\nset key inside right top noenhanced box opaque\n";
+  if (spec.logx) g << "set logscale x\n";
+  if (spec.logy) g << "set logscale y\n";
+  if (spec.xrange.set()) g << "set xrange " << RangeText(spec.xrange) << "\n";
+  if (spec.yrange.set()) g << "set yrange " << RangeText(spec.yrange) << "\n";
+  if (!spec.title.empty()) g << "set title " << Quote(spec.title) << " noenhanced\n";
+  g << "set xlabel " << Quote(spec.xlabel.empty() ? spec.x : spec.xlabel) << " noenhanced\n"
+    << "set ylabel " << Quote(spec.ylabel.empty() ? spec.y[0] : spec.ylabel) << " noenhanced\n";
+  g << "plot ";
+  for (size_t k = 0; k < grouped.curves.size(); ++k)
+    g << (k ? ", " : "") << QuotePath(data) << " index " << k << " using 1:2 with "
+      << (spec.markers ? "linespoints pointtype 7 pointsize 1.2" : "lines") << " linewidth 2"
+      << " title " << Quote(spec.group + " = " + grouped.curves[k].first);
+  for (size_t k = 0; k < spec.hlines.size(); ++k)
+    g << ", " << spec.hlines[k].value << " with lines dashtype 2 linewidth 2 linecolor rgb '"
+      << kLineColours[k % 5] << "' title "
+      << Quote(spec.hlines[k].label.empty() ? "y = " + FormatExact(spec.hlines[k].value)
+                                            : spec.hlines[k].label);
+  g << "\nunset output\n";
+  if (grouped.left_out > 0)
+    std::fprintf(stderr, "clampsim plot: %zu rows without numbers in '%s' and '%s' left out\n",
+                 grouped.left_out, spec.x.c_str(), spec.y[0].c_str());
+  return g.str();
+}
+
+}  // namespace
+
 std::string GnuplotScript(const PlotSpec& spec) {
   spec.Validate();
   const std::vector<std::string> cols = CsvHeader(spec.csv);
@@ -315,8 +439,23 @@ std::string GnuplotScript(const PlotSpec& spec) {
 }
 
 void Plot(const PlotSpec& spec) {
-  const std::string text = GnuplotScript(spec);
-  CheckCsvRows(spec.csv, CsvHeader(spec.csv).size());
+  spec.Validate();
+  char data_name[] = "/tmp/clampsim_plot_data_XXXXXX";
+  std::string data;
+  if (!spec.group.empty()) {
+    const int data_fd = mkstemp(data_name);
+    if (data_fd < 0) throw Error("plot: cannot create a temporary data file");
+    close(data_fd);
+    data = data_name;
+  }
+  struct RemoveData {
+    std::string path;
+    ~RemoveData() {
+      if (!path.empty()) std::remove(path.c_str());
+    }
+  } remove_data{data};
+  const std::string text = spec.group.empty() ? GnuplotScript(spec) : GroupedScript(spec, data);
+  if (spec.group.empty()) CsvRows(spec.csv, CsvHeader(spec.csv).size());  // not ragged
   if (!ProgramOnPath("gnuplot")) throw Error("plot: gnuplot not found: install Debian's gnuplot-nox");
   char script[] = "/tmp/clampsim_plot_XXXXXX";
   const int fd = mkstemp(script);

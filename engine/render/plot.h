@@ -46,6 +46,11 @@ struct PlotSpec : PlotPanel {
   Range xrange = NoRange();
   bool logx = false;
   std::vector<PlotPanel> subplots; // not empty: these panels, and the spec's own y is unused
+  // A column whose values split the rows into one curve each (a sweep's results.csv: peak
+  // force against speed, one curve per body part), sorted by x; needs one y column and no
+  // subplots. Rows whose x or y is empty or not a number (a failed run) are left out.
+  std::string group;
+  bool markers = false;            // a marker at every point (lines otherwise)
   int width = 800, height = 500;   // px
   void Validate() const;           // throws clampsim::Error naming the field
 };
@@ -58,6 +63,18 @@ std::string GnuplotScript(const PlotSpec& spec);
 void Plot(const PlotSpec& spec);
 
 std::vector<std::string> CsvHeader(const std::string& path);  // throws naming the file
+
+// The rows of a CSV after its header, fields split at commas outside double quotes ("" is a
+// quote inside them); throws naming the file and line of a row of another width.
+std::vector<std::vector<std::string>> CsvRows(const std::string& path, size_t columns);
+
+// What `group` draws: one (group value, points sorted by x) per value, numeric values in
+// numeric order; `left_out` counts the rows without numbers in x and y.
+struct GroupedCurves {
+  std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> curves;
+  size_t left_out = 0;
+};
+GroupedCurves GroupCurves(const PlotSpec& spec);
 
 // "0.4,0.6" or "0.4:0.6" -> a range (an empty end is open); throws naming `what`.
 Range ParseRange(const std::string& text, const std::string& what);

@@ -220,3 +220,57 @@ TEST(Plot, RaggedCsvIsRefusedNamingTheLine) {
 
 }  // namespace
 }  // namespace clampsim::render
+
+namespace clampsim::render {
+namespace {
+
+// Tests --group on a sweep's results.csv: one curve per value of the group column (numeric
+// values in numeric order), each sorted by x, a failed run's empty result left out, quoted
+// messages with commas read as one field; the plot is written; a bad --group is a named error.
+TEST(Plot, GroupDrawsOneCurvePerValueOfAColumn) {
+  const std::string csv = (fs::temp_directory_path() /
+                           ("clampsim_group_" + std::to_string(::getpid()) + ".csv")).string();
+  std::ofstream(csv) << "id,status,message,speed,f_max,peak\n"
+                        "0001,ok,\"a, \"\"b\"\"\",0.3,10,190\n"
+                        "0002,ok,,0.1,10,100\n"
+                        "0003,failed,diverged,0.2,10,\n"
+                        "0004,ok,,0.2,2,90\n"
+                        "0005,ok,,0.1,2,80\n";
+  PlotSpec spec;
+  spec.csv = csv;
+  spec.file = csv + ".png";
+  spec.x = "speed";
+  spec.y = {"peak"};
+  spec.group = "f_max";
+  spec.markers = true;
+  const GroupedCurves g = GroupCurves(spec);
+  ASSERT_EQ(g.curves.size(), 2u);
+  EXPECT_EQ(g.curves[0].first, "2");  // numeric order, not text order ("10" < "2")
+  EXPECT_EQ(g.curves[1].first, "10");
+  using Points = std::vector<std::pair<double, double>>;
+  EXPECT_EQ(g.curves[0].second, (Points{{0.1, 80}, {0.2, 90}}));
+  EXPECT_EQ(g.curves[1].second, (Points{{0.1, 100}, {0.3, 190}}));
+  EXPECT_EQ(g.left_out, 1u);
+  Plot(spec);
+  EXPECT_TRUE(fs::exists(spec.file));
+  spec.group = "body";
+  EXPECT_THROW(
+      {
+        try {
+          Plot(spec);
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("plot --group: no column 'body'"),
+                    std::string::npos) << e.what();
+          throw;
+        }
+      },
+      Error);
+  spec.group = "f_max";
+  spec.y = {"peak", "speed"};
+  EXPECT_THROW(Plot(spec), Error);
+  std::remove(csv.c_str());
+  std::remove(spec.file.c_str());
+}
+
+}  // namespace
+}  // namespace clampsim::render
