@@ -81,7 +81,8 @@ int RunCommand(const std::string& script, const std::string& out,
   for (const std::string& name : outcome.unused_sets)
     std::fprintf(stderr, "clampsim: warning: --set %s was not read by the script\n", name.c_str());
   // A script whose every simulation has out = "" writes nothing: said, not silent.
-  if (std::all_of(outcome.out_dirs.begin(), outcome.out_dirs.end(),
+  if (!outcome.out_dirs.empty() &&
+      std::all_of(outcome.out_dirs.begin(), outcome.out_dirs.end(),
                   [](const std::string& d) { return d.empty(); }))
     std::printf("clampsim: nothing written: no simulation of %s has an output folder (out = \"\")\n",
                 script.c_str());
