@@ -2,7 +2,10 @@
 // joint controllers.
 #include <limits>
 
+#include "common/format.h"
 #include "lua/bindings.h"
+#include "lua/scene_files.h"
+#include "robot/inverse_kinematics.h"
 #include "lua/lua_util.h"
 
 namespace clampsim::lua {
@@ -173,6 +176,60 @@ int l_fk(lua_State* L) {
     PushVector(L, R);
     lua_setfield(L, -2, "rotation");
     return 1;
+  });
+}
+
+// robot:ik{xyz, rpy | R, link = the last link, p_L = origin, q0 = q now | home}: damped least
+// squares within the joint limits (robot/inverse_kinematics.h). Returns q and {position_error,
+// rotation_error, iterations}, or nil and a message with the residual.
+int l_ik(lua_State* L) {
+  return Guard(L, [L] {
+    luaL_checktype(L, 2, LUA_TTABLE);
+    const std::string ctx = "robot:ik";
+    CheckKeys(L, 2, {"xyz", "rpy", "R", "link", "p_L", "q0"}, ctx);
+    const sim::Simulation& sim = RobotSim(L);
+    const robot::RobotDescription& d = sim.robot().description();
+    robot::IkTarget target;
+    const std::string link =
+        OptStringField(L, 2, "link", d.links.back().name, ctx);
+    target.link = d.GetLinkIndex(link, ctx);
+    if (!HasField(L, 2, "xyz")) throw Error(ctx + ": xyz (the point's position in W, m) is required");
+    target.p_W = OptVectorField(L, 2, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
+    target.p_L = OptVectorField(L, 2, "p_L", 3, Eigen::Vector3d::Zero(), ctx);
+    if (HasField(L, 2, "rpy") && HasField(L, 2, "R"))
+      throw Error(ctx + ": give rpy or R, not both");
+    if (HasField(L, 2, "rpy"))
+      target.R_WL = RotationFromRpy(OptVectorField(L, 2, "rpy", 3, Eigen::Vector3d::Zero(), ctx));
+    if (HasField(L, 2, "R")) {
+      const Eigen::VectorXd r = OptVectorField(L, 2, "R", 9, Eigen::VectorXd::Zero(9), ctx);
+      Eigen::Matrix3d R;
+      R << r(0), r(1), r(2), r(3), r(4), r(5), r(6), r(7), r(8);  // row by row, as robot:fk
+      if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0)
+        throw Error(ctx + ": R is not a rotation matrix (9 numbers, row by row)");
+      target.R_WL = R;
+    }
+    const Eigen::VectorXd q0 = HasField(L, 2, "q0")
+                                   ? OptVectorField(L, 2, "q0", NumDofs(L), Eigen::VectorXd(), ctx)
+                                   : CurrentQ(L, ctx + " (give q0, or)");
+    const robot::IkResult r = robot::SolveIk(sim.model(), target, q0);
+    if (!r.ok) {
+      lua_pushnil(L);
+      lua_pushstring(L, (ctx + ": no configuration within the joint limits reaches the target "
+                         "of '" + link + "': best residual " + FormatExact(r.position_error) +
+                         " m, " + FormatExact(r.rotation_error) + " rad after " +
+                         std::to_string(r.starts) + " starts")
+                            .c_str());
+      return 2;
+    }
+    PushVector(L, r.q);
+    lua_createtable(L, 0, 3);
+    lua_pushnumber(L, r.position_error);
+    lua_setfield(L, -2, "position_error");
+    lua_pushnumber(L, r.rotation_error);
+    lua_setfield(L, -2, "rotation_error");
+    lua_pushinteger(L, r.iterations);
+    lua_setfield(L, -2, "iterations");
+    return 2;
   });
 }
 
@@ -395,6 +452,7 @@ void RegisterRobot(lua_State* L) {
       {"link_names", l_link_names},
       {"limits", l_limits},
       {"fk", l_fk},
+      {"ik", l_ik},
       {"jacobian", l_jacobian},
       {"mass_matrix", l_mass_matrix},
       {"mbar", l_mbar},
