@@ -7,21 +7,32 @@
 
 namespace clampsim::control {
 
-JointTargetController::JointTargetController(const Eigen::VectorXd& q_d)
-    : q_start_(q_d), q_goal_(q_d) {}
+JointTargetController::JointTargetController(const Eigen::VectorXd& q_d) : path_{q_d, q_d} {}
 
 void JointTargetController::SetTarget(const Eigen::VectorXd& q_goal, double t_now,
                                       double duration) {
-  if (q_goal.size() != q_goal_.size()) {
-    throw Error("joint target: expected " + std::to_string(q_goal_.size()) + " values, got " +
-                std::to_string(q_goal.size()));
+  SetPath({q_goal}, t_now, duration);
+}
+
+void JointTargetController::SetPath(const std::vector<Eigen::VectorXd>& waypoints, double t_now,
+                                    double duration) {
+  if (waypoints.empty()) throw Error("joint target: a path needs at least one waypoint");
+  for (const Eigen::VectorXd& q : waypoints) {
+    if (q.size() != path_.front().size()) {
+      throw Error("joint target: expected " + std::to_string(path_.front().size()) +
+                  " values, got " + std::to_string(q.size()));
+    }
+    if (!q.allFinite()) throw Error("joint target: a waypoint is not finite");
   }
   if (!(duration >= 0) || !std::isfinite(duration)) {
     throw Error("joint target: duration must be a finite number >= 0 s, got " +
                 std::to_string(duration));
   }
-  q_start_ = target(t_now);  // start from where the target is now: no jump in q_d
-  q_goal_ = q_goal;
+  std::vector<Eigen::VectorXd> path;
+  path.reserve(waypoints.size() + 1);
+  path.push_back(target(t_now));  // start from where the target is now: no jump in q_d
+  path.insert(path.end(), waypoints.begin(), waypoints.end());
+  path_ = std::move(path);
   t_start_ = t_now;
   duration_ = duration;
 }
@@ -40,13 +51,18 @@ double JointTargetController::Progress(double t, double* rate) const {
 Eigen::VectorXd JointTargetController::target(double t) const {
   double rate = 0;
   const double s = Progress(t, &rate);
-  return q_start_ + s * (q_goal_ - q_start_);
+  const int segments = static_cast<int>(path_.size()) - 1;
+  const double u = s * segments;
+  const int k = std::min(segments - 1, static_cast<int>(std::floor(u)));
+  return path_[k] + (u - k) * (path_[k + 1] - path_[k]);
 }
 
 Eigen::VectorXd JointTargetController::target_rate(double t) const {
   double rate = 0;
-  Progress(t, &rate);
-  return rate * (q_goal_ - q_start_);
+  const double s = Progress(t, &rate);
+  const int segments = static_cast<int>(path_.size()) - 1;
+  const int k = std::min(segments - 1, static_cast<int>(std::floor(s * segments)));
+  return rate * segments * (path_[k + 1] - path_[k]);
 }
 
 JointGains DefaultJointGains(int n) {

@@ -77,11 +77,16 @@ struct JointGains {
 JointGains DefaultJointGains(int num_dofs);
 
 // A controller that follows joint targets: a new target is reached by a quintic (minimum-jerk)
-// interpolation over a given duration, or at once when the duration is 0.
+// interpolation over a given duration, or at once when the duration is 0. A path is a list of
+// joint waypoints, passed through at equal steps of the path parameter, which follows the
+// same minimum-jerk profile in time (a straight Cartesian line's waypoints from inverse
+// kinematics: the target stays on the line and starts and stops smoothly).
 class JointTargetController : public JointController {
  public:
   explicit JointTargetController(const Eigen::VectorXd& q_d);
   void SetTarget(const Eigen::VectorXd& q_goal, double t_now, double duration);
+  // From the target now through `waypoints` (the last one the goal) over `duration`.
+  void SetPath(const std::vector<Eigen::VectorXd>& waypoints, double t_now, double duration);
   Eigen::VectorXd target(double t) const override;
   Eigen::VectorXd target_rate(double t) const override;
 
@@ -89,7 +94,7 @@ class JointTargetController : public JointController {
   double Progress(double t, double* rate) const;  // s(t) in [0, 1] and ds/dt
 
  private:
-  Eigen::VectorXd q_start_, q_goal_;
+  std::vector<Eigen::VectorXd> path_;  // path_[0]: the target when it was set
   double t_start_ = 0, duration_ = 0;
 };
 

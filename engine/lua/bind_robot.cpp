@@ -1,5 +1,6 @@
 // Lua bindings of engine/robot and engine/control: the Robot (state, model queries) and its
 // joint controllers.
+#include <cmath>
 #include <limits>
 
 #include "common/format.h"
@@ -405,6 +406,73 @@ int l_ctl_set_target(lua_State* L) {
   });
 }
 
+// ctl:set_cartesian_target{xyz, rpy | R, link, p_L, duration, waypoints = 50}: the link point
+// moves on the straight line from where the target puts it now to xyz (its orientation from
+// the current one to rpy/R by slerp, kept when neither is given), through joint waypoints from
+// inverse kinematics, each started from the one before.
+int l_ctl_set_cartesian_target(lua_State* L) {
+  return Guard(L, [L] {
+    const std::string ctx = "controller:set_cartesian_target";
+    control::JointTargetController& c = CheckTargetController(L, ctx.c_str());
+    auto* ref = static_cast<ControllerRef*>(lua_touserdata(L, 1));
+    const sim::Simulation& sim = *ref->sim;
+    luaL_checktype(L, 2, LUA_TTABLE);
+    CheckKeys(L, 2, {"xyz", "rpy", "R", "link", "p_L", "duration", "waypoints"}, ctx);
+    const robot::RobotDescription& d = sim.robot().description();
+    const std::string link = OptStringField(L, 2, "link", d.links.back().name, ctx);
+    robot::IkTarget target;
+    target.link = d.GetLinkIndex(link, ctx);
+    target.p_L = OptVectorField(L, 2, "p_L", 3, Eigen::Vector3d::Zero(), ctx);
+    if (!HasField(L, 2, "xyz")) throw Error(ctx + ": xyz (the point's goal in W, m) is required");
+    const Eigen::Vector3d goal = OptVectorField(L, 2, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
+    if (HasField(L, 2, "rpy") && HasField(L, 2, "R")) throw Error(ctx + ": give rpy or R, not both");
+    const double duration = OptRangeField(L, 2, "duration", 0, 0, 1e6, false, ctx + " duration (s)");
+    const double n_raw = OptRangeField(L, 2, "waypoints", 50, 1, 10000, false, ctx + " waypoints");
+    if (n_raw != std::floor(n_raw)) throw Error(ctx + ": waypoints must be an integer");
+    const int n = static_cast<int>(n_raw);
+    const Eigen::VectorXd q_now = c.target(sim.time());
+    const Eigen::Isometry3d X_start = sim.model().CalcLinkPose(target.link, q_now);
+    const Eigen::Vector3d start = X_start * target.p_L;
+    Eigen::Matrix3d R_goal = X_start.linear();
+    if (HasField(L, 2, "rpy"))
+      R_goal = RotationFromRpy(OptVectorField(L, 2, "rpy", 3, Eigen::Vector3d::Zero(), ctx));
+    if (HasField(L, 2, "R")) {
+      const Eigen::VectorXd r = OptVectorField(L, 2, "R", 9, Eigen::VectorXd::Zero(9), ctx);
+      R_goal << r(0), r(1), r(2), r(3), r(4), r(5), r(6), r(7), r(8);
+      if (!(R_goal.transpose() * R_goal).isApprox(Eigen::Matrix3d::Identity(), 1e-6) ||
+          R_goal.determinant() < 0)
+        throw Error(ctx + ": R is not a rotation matrix (9 numbers, row by row)");
+    }
+    const Eigen::Quaterniond r0(X_start.linear()), r1(R_goal);
+    robot::IkOptions options;
+    options.restarts = 0;  // each waypoint from the one before: one continuous branch
+    std::vector<Eigen::VectorXd> waypoints;
+    Eigen::VectorXd q = q_now;
+    for (int k = 1; k <= n; ++k) {
+      const double s = static_cast<double>(k) / n;
+      target.p_W = start + s * (goal - start);
+      target.R_WL = r0.slerp(s, r1).toRotationMatrix();
+      const robot::IkResult r = robot::SolveIk(sim.model(), target, q, options);
+      if (!r.ok)
+        throw Error(ctx + ": the line to (" + FormatExact(goal.x()) + ", " + FormatExact(goal.y()) +
+                    ", " + FormatExact(goal.z()) + ") leaves what '" + link +
+                    "' reaches within the joint limits at " + FormatExact(s) +
+                    " of the way (residual " + FormatExact(r.position_error) + " m, " +
+                    FormatExact(r.rotation_error) + " rad)");
+      // A jump between neighbours is a branch change (a singularity or a limit), not a line.
+      if ((r.q - q).cwiseAbs().maxCoeff() > 0.5)
+        throw Error(ctx + ": the line passes a singularity or a joint limit at " +
+                    FormatExact(s) + " of the way (a joint jumps by " +
+                    FormatExact((r.q - q).cwiseAbs().maxCoeff()) +
+                    " rad between waypoints): choose another goal, or more waypoints");
+      q = r.q;
+      waypoints.push_back(q);
+    }
+    c.SetPath(waypoints, sim.time(), duration);
+    return 0;
+  });
+}
+
 int l_ctl_target(lua_State* L) {
   return Guard(L, [L] {
     control::JointTargetController& c = CheckTargetController(L, "controller:target");
@@ -469,6 +537,7 @@ void RegisterRobot(lua_State* L) {
   lua_pop(L, 1);
 
   static const luaL_Reg controller_methods[] = {{"set_target", l_ctl_set_target},
+                                                {"set_cartesian_target", l_ctl_set_cartesian_target},
                                                 {"target", l_ctl_target},
                                                 {"name", l_ctl_name},
                                                 {nullptr, nullptr}};
