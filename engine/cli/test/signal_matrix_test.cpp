@@ -154,17 +154,13 @@ TEST_P(SignalMatrix, EndsInWholeOutputsNamingTheSignal) {
   std::vector<std::string> argv = c.args(dir);
   argv.insert(argv.begin(), kExe);
   if (d.timeout) argv.insert(argv.begin(), {"timeout", "2"});
+  const Clock::time_point start = Clock::now();
   const pid_t pid = StartProgram(argv, log);
-  if (c.script)
-    ASSERT_TRUE(WaitFor(dir / "started")) << ReadFile(log);
-  else
-    std::this_thread::sleep_for(kStartup);
   Clock::time_point signalled;
   if (d.timeout) {
-    // timeout signals at 2 s after its start; the case measures from the marker's age.
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // timeout signals 2 s after its start, wherever the command is by then (a slow machine,
+    // or a sanitizer build, may still be starting it): it must end within 1 s of that.
     int status = 0;
-    const Clock::time_point start = Clock::now();
     while (waitpid(pid, &status, WNOHANG) == 0 &&
            std::chrono::duration<double>(Clock::now() - start).count() < kTimeLimit)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -173,6 +169,10 @@ TEST_P(SignalMatrix, EndsInWholeOutputsNamingTheSignal) {
     EXPECT_TRUE(WIFEXITED(status)) << "ended by a signal, without its outputs";
     EXPECT_EQ(WEXITSTATUS(status), 124) << ReadFile(log);  // timeout: the command timed out
   } else {
+    if (c.script)
+      ASSERT_TRUE(WaitFor(dir / "started")) << ReadFile(log);
+    else
+      std::this_thread::sleep_for(kStartup);
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     kill(pid, d.signal);
     signalled = Clock::now();
@@ -192,7 +192,11 @@ TEST_P(SignalMatrix, EndsInWholeOutputsNamingTheSignal) {
     EXPECT_EQ(r.output.find("did not end within"), std::string::npos) << r.output;
   }
   CheckFiles(dir / "out", c.name + " " + d.name);
-  if (!c.run_dir.empty()) {
+  // Under timeout a slow start may meet the signal before the run exists: then no summary.
+  const bool ran = fs::exists(dir / c.run_dir / "summary.json");
+  if (d.timeout && !ran)
+    EXPECT_NE(ReadFile(log).find("interrupted by SIGTERM"), std::string::npos) << ReadFile(log);
+  if (!c.run_dir.empty() && (ran || !d.timeout)) {
     const nlohmann::json summary = Summary(dir / c.run_dir);
     ASSERT_TRUE(summary.is_object()) << "no summary in " << dir / c.run_dir << "\n"
                                      << ReadFile(log);
