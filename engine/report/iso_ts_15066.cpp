@@ -32,7 +32,7 @@ const char* VerdictName(Verdict v) {
 ContactEpisode EvaluateEpisode(const std::string& body_part, const IsoLimits& limits,
                                const std::vector<ContactSample>& samples,
                                const std::vector<std::string>& links, double t_end,
-                               bool ongoing) {
+                               bool ongoing, double press_start) {
   if (samples.empty()) throw Error("ISO/TS 15066 episode of '" + body_part + "' has no samples");
   if (!(limits.F_qs > 0) || !std::isfinite(limits.F_qs))
     throw Error("ISO/TS 15066: body part '" + body_part + "' (region '" + limits.region +
@@ -51,11 +51,12 @@ ContactEpisode EvaluateEpisode(const std::string& body_part, const IsoLimits& li
   e.t_end = std::max(t_end, samples.back().t);
   e.duration = e.t_end - e.t_start;
   e.ongoing = ongoing;
-  // The phase boundary, with a tolerance so that t_start + 0.5 s on the sample grid is
+  e.press_start = std::isnan(press_start) ? e.t_start : std::min(press_start, e.t_start);
+  // The phase boundary, with a tolerance so that press_start + 0.5 s on the sample grid is
   // quasi-static whatever the round-off of the sample times.
-  const double t_qs = e.t_start + kTransientWindow - 1e-9;
+  const double t_qs = e.press_start + kTransientWindow - 1e-9;
   double qs_sum = 0, pressure_sum = 0;
-  int qs_count = 0, pressure_count = 0;
+  int qs_count = 0, pressure_count = 0, transient_count = 0;
   for (const ContactSample& s : samples) {
     if (s.force > e.peak_force) {
       e.peak_force = s.force;
@@ -64,6 +65,7 @@ ContactEpisode EvaluateEpisode(const std::string& body_part, const IsoLimits& li
     const bool transient = s.t < t_qs;
     if (transient) {
       e.transient_peak_force = std::max(e.transient_peak_force, s.force);
+      ++transient_count;
     } else {
       e.quasi_static_peak_force = std::max(e.quasi_static_peak_force, s.force);
       qs_sum += s.force;
@@ -80,8 +82,14 @@ ContactEpisode EvaluateEpisode(const std::string& body_part, const IsoLimits& li
     }
   }
   if (e.peak_force == 0) e.t_peak = e.t_start;
-  e.transient = e.transient_peak_force <= kTransientFactor * limits.F_qs ? Verdict::kPass
-                                                                         : Verdict::kFail;
+  // Where the area permits no transient contact (transient pressure limit 0 with a
+  // quasi-static one: skull, forehead, face), a contact in the transient phase fails on force
+  // as on pressure: the force limit 2 F_qs does not apply there.
+  const bool no_transient = limits.pressure_limit > 0 && limits.transient_pressure_limit == 0;
+  if (transient_count > 0)
+    e.transient = !no_transient && e.transient_peak_force <= kTransientFactor * limits.F_qs
+                      ? Verdict::kPass
+                      : Verdict::kFail;
   if (qs_count > 0) {
     e.quasi_static_mean_force = qs_sum / qs_count;
     e.quasi_static = e.quasi_static_peak_force <= limits.F_qs ? Verdict::kPass : Verdict::kFail;
@@ -92,10 +100,12 @@ ContactEpisode EvaluateEpisode(const std::string& body_part, const IsoLimits& li
     e.mean_pressure = pressure_sum / pressure_count;
   }
   if (limits.pressure_limit > 0) {
-    // Transient limit 0: the area permits no transient contact at all (every episode begins
-    // with one), whether or not a sample had an area.
-    if (limits.transient_pressure_limit == 0)
+    // Transient limit 0: the area permits no transient contact at all, whether or not a
+    // sample of the transient phase had an area.
+    if (no_transient && transient_count > 0)
       e.transient_pressure = Verdict::kFail;
+    else if (no_transient)
+      e.transient_pressure = Verdict::kNotApplicable;
     else if (e.transient_has_pressure)
       e.transient_pressure = e.transient_peak_pressure <= limits.transient_pressure_limit
                                  ? Verdict::kPass
@@ -111,13 +121,21 @@ ContactEpisode EvaluateEpisode(const std::string& body_part, const IsoLimits& li
 }
 
 int IsoMonitor::AddBodyPart(const std::string& name, const IsoLimits& limits) {
-  for (const Part& p : parts_)
+  int press = -1;
+  for (const Part& p : parts_) {
     if (p.name == name && p.limits.body_area == limits.body_area)
       throw Error("ISO/TS 15066 monitor: body part '" + name + "' has area '" + limits.body_area +
                   "' twice");
+    if (p.name == name) press = p.press;  // the areas of a part share its presses
+  }
+  if (press < 0) {
+    press = static_cast<int>(presses_.size());
+    presses_.emplace_back();
+  }
   Part p;
   p.name = name;
   p.limits = limits;
+  p.press = press;
   parts_.push_back(std::move(p));
   return static_cast<int>(parts_.size()) - 1;
 }
@@ -132,31 +150,50 @@ void IsoMonitor::Sample(const std::string& part, const std::string& body_area,
   Sample(static_cast<int>(it - parts_.begin()), sample, links);
 }
 
+void IsoMonitor::Close(Part* part) {
+  part->closed.push_back(EvaluateEpisode(part->name, part->limits, part->open, part->open_links,
+                                         part->gap_start, false, part->open_press_start));
+  part->open.clear();
+  part->open_links.clear();
+  part->gap_start = std::nan("");
+}
+
 void IsoMonitor::Sample(int entry, const ContactSample& sample,
                         const std::vector<std::string>& links) {
   if (entry < 0 || entry >= static_cast<int>(parts_.size()))
     throw Error("ISO/TS 15066 monitor: no entry " + std::to_string(entry) + " (" +
                 std::to_string(parts_.size()) + " body areas)");
   Part& part = parts_[entry];
+  Press& press = presses_[part.press];
+  // Beyond the merge window (with a tolerance for the sample grid's round-off), a gap ends.
+  const double window = kMergeWindow + 1e-9;
   if (!links.empty()) {
+    if (std::isnan(press.start) || sample.t - press.last_touch > window) press.start = sample.t;
+    press.last_touch = sample.t;
+    if (!part.open.empty() && !std::isnan(part.gap_start) &&
+        sample.t - part.open.back().t > window)
+      Close(&part);
+    if (part.open.empty()) part.open_press_start = press.start;
     part.open.push_back(sample);
     part.open_links.insert(part.open_links.end(), links.begin(), links.end());
+    part.gap_start = std::nan("");
     return;
   }
   if (part.open.empty()) return;
-  part.closed.push_back(
-      EvaluateEpisode(part.name, part.limits, part.open, part.open_links, sample.t, false));
-  part.open.clear();
-  part.open_links.clear();
+  if (std::isnan(part.gap_start)) part.gap_start = sample.t;
+  if (sample.t - part.open.back().t > window) Close(&part);
 }
 
 IsoReport IsoMonitor::Report(double t_end) const {
   IsoReport report;
   for (const Part& p : parts_) {
     report.contacts.insert(report.contacts.end(), p.closed.begin(), p.closed.end());
-    if (!p.open.empty())
-      report.contacts.push_back(
-          EvaluateEpisode(p.name, p.limits, p.open, p.open_links, t_end, true));
+    if (p.open.empty()) continue;
+    // Still touching at the end (ongoing), or in a gap shorter than the window: ended then.
+    const bool ongoing = std::isnan(p.gap_start);
+    report.contacts.push_back(EvaluateEpisode(p.name, p.limits, p.open, p.open_links,
+                                              ongoing ? t_end : p.gap_start, ongoing,
+                                              p.open_press_start));
   }
   std::stable_sort(report.contacts.begin(), report.contacts.end(),
                    [](const ContactEpisode& a, const ContactEpisode& b) {
@@ -177,6 +214,7 @@ nlohmann::ordered_json ToJson(const IsoReport& report) {
   j["standard"] = "ISO/TS 15066:2016, clause 5.5.5 and Annex A";
   j["transient_window_s"] = kTransientWindow;
   j["transient_factor"] = kTransientFactor;
+  j["merge_window_s"] = kMergeWindow;
   // A run without contact, or one that did not finish, proves nothing: no "pass" for them.
   j["verdict"] = OverallVerdict(report);
   j["complete"] = report.complete;
@@ -192,12 +230,16 @@ nlohmann::ordered_json ToJson(const IsoReport& report) {
     c["links"] = e.links;
     c["t_start"] = e.t_start;
     c["t_end"] = e.t_end;
+    c["press_start"] = e.press_start;
     c["duration_s"] = e.duration;
     c["ongoing"] = e.ongoing;
     c["peak_force_N"] = e.peak_force;
     c["t_peak"] = e.t_peak;
+    // Skull, forehead, face: no transient contact is permitted, on force as on pressure.
+    const bool permitted = !(e.limits.pressure_limit > 0 && e.limits.transient_pressure_limit == 0);
     c["transient"] = {{"peak_force_N", e.transient_peak_force},
-                      {"limit_N", kTransientFactor * e.limits.F_qs},
+                      {"limit_N", permitted ? kTransientFactor * e.limits.F_qs : 0.0},
+                      {"permitted", permitted},
                       {"verdict", VerdictName(e.transient)}};
     nlohmann::ordered_json qs;
     if (e.quasi_static == Verdict::kNotApplicable) {
@@ -262,11 +304,15 @@ std::string FormatTable(const IsoReport& report, size_t max_rows) {
   for (size_t i = 0; i < report.contacts.size() && i < max_rows; ++i) {
     const ContactEpisode& e = report.contacts[i];
     char transient[48], qs[48], p_transient[48], p_qs[48];
-    phase(transient, sizeof transient, true, e.transient_peak_force,
-          kTransientFactor * e.limits.F_qs, e.transient);
+    const bool none_allowed = e.limits.pressure_limit > 0 && e.limits.transient_pressure_limit == 0;
+    if (none_allowed && e.transient != Verdict::kNotApplicable)
+      std::snprintf(transient, sizeof transient, "none allowed fail");
+    else
+      phase(transient, sizeof transient, e.transient != Verdict::kNotApplicable,
+            e.transient_peak_force, kTransientFactor * e.limits.F_qs, e.transient);
     phase(qs, sizeof qs, e.quasi_static != Verdict::kNotApplicable, e.quasi_static_peak_force,
           e.limits.F_qs, e.quasi_static);
-    if (e.limits.pressure_limit > 0 && e.limits.transient_pressure_limit == 0)
+    if (none_allowed && e.transient_pressure == Verdict::kFail)
       std::snprintf(p_transient, sizeof p_transient, "none allowed fail");
     else
       phase(p_transient, sizeof p_transient, e.transient_has_pressure,

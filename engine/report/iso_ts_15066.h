@@ -4,10 +4,14 @@
 // F_qs (clamping: contact lasting over 0.5 s) and allow a transient contact up to twice that
 // (Annex A: transient limit = 2 x F_qs); Table A.2 gives each specific body area a
 // quasi-static pressure limit p_qs and a transient one (2 p_qs; none on the skull, forehead
-// and face, where transient contact is not permitted). An episode is one uninterrupted
-// contact of the robot with one body area of a body part, sampled at the control rate; its
-// first 0.5 s are the transient phase, the rest the quasi-static phase. Each phase is judged
-// on force and on pressure (normal force / contact patch area).
+// and face, where transient contact is not permitted). A press is one continuous contact of
+// the robot with a body part (a human segment's geometry): it spans every area the contact
+// moves over, and gaps up to kMergeWindow belong to it. Its first 0.5 s are the transient
+// phase, the rest the quasi-static phase: a contact that moves from the palm to the thenar
+// 0.7 s into a press is quasi-static there. An episode is the part of a press on one body
+// area, judged by that area's limits, on force and on pressure (normal force / contact patch
+// area), each sample in the phase of the press it belongs to.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -17,6 +21,12 @@ namespace clampsim::report {
 
 constexpr double kTransientWindow = 0.5;  // s: a longer contact is quasi-static (5.5.5)
 constexpr double kTransientFactor = 2.0;  // transient limit = 2 x F_qs (Annex A)
+// Gaps in a contact up to this long belong to it: one press, one transient window. Assumption
+// (the standard does not define one): 50 ms is longer than the contact chatter of a clamped
+// compliant part (seen: force 326 -> 48 -> 182 -> 0 -> 71 N within 40 ms at a head clamp), and
+// shorter than a person's withdrawal reaction (simple reaction times are about 0.15-0.2 s),
+// so that two presses the person could have reacted between stay two.
+constexpr double kMergeWindow = 0.05;
 // Smallest contact area taken for a pressure, m^2 (1 mm^2). Assumption: a smaller hull comes
 // from nearly collinear contact points, not from a patch, and would give absurd pressures.
 constexpr double kMinPressureArea = 1e-6;
@@ -50,12 +60,14 @@ struct ContactEpisode {
   IsoLimits limits;
   std::vector<std::string> links;  // robot links that touched the part, sorted
   double t_start = 0, t_end = 0;   // first touching sample; first sample without contact
+  double press_start = 0;          // the start of the press it belongs to (<= t_start)
   double duration = 0;             // t_end - t_start, s
   bool ongoing = false;            // still touching when the run ended
   double peak_force = 0, t_peak = 0;
-  // Transient phase [t_start, t_start + 0.5 s): its peak against 2 F_qs.
+  // Transient phase [press_start, press_start + 0.5 s): its peak against 2 F_qs, or any
+  // contact in it a fail where the area permits none (n/a without a sample in it).
   double transient_peak_force = 0;
-  Verdict transient = Verdict::kPass;
+  Verdict transient = Verdict::kNotApplicable;
   // Quasi-static phase [t_start + 0.5 s, t_end): its peak against F_qs (n/a if shorter).
   double quasi_static_peak_force = 0, quasi_static_mean_force = 0;
   Verdict quasi_static = Verdict::kNotApplicable;
@@ -74,11 +86,12 @@ struct ContactEpisode {
 };
 
 // Evaluates one episode from its touching samples (in time order, at least one). `t_end` is
-// the time of the first sample without contact, or the end of the run when `ongoing`.
+// the time of the first sample without contact, or the end of the run when `ongoing`;
+// `press_start` the start of its press (NaN: its first sample).
 ContactEpisode EvaluateEpisode(const std::string& body_part, const IsoLimits& limits,
                                const std::vector<ContactSample>& samples,
                                const std::vector<std::string>& links, double t_end,
-                               bool ongoing);
+                               bool ongoing, double press_start = std::nan(""));
 
 struct IsoReport {
   std::vector<ContactEpisode> contacts;  // in order of their start
@@ -94,7 +107,8 @@ std::string OverallVerdict(const IsoReport& report);
 
 // Splits each body area's samples into episodes while a run steps: one entry per (body part,
 // body area), so that a part touched on two areas has an episode on each, judged by its own
-// pressure limit. An area touches at a sample when any robot link touches it there.
+// pressure limit; the entries of a part share its presses. An area touches at a sample when
+// any robot link touches it there; a gap up to kMergeWindow continues its episode.
 class IsoMonitor {
  public:
   // One entry per body area of the part (limits.body_area; "" for a part without areas).
@@ -111,14 +125,23 @@ class IsoMonitor {
   IsoReport Report(double t_end) const;
 
  private:
+  struct Press {  // of a body part, over its areas
+    double start = std::nan("");
+    double last_touch = -INFINITY;
+  };
   struct Part {
     std::string name;
     IsoLimits limits;
+    int press = -1;                   // into presses_
     std::vector<ContactSample> open;  // samples of the episode in progress
     std::vector<std::string> open_links;
+    double open_press_start = 0;      // its press's start when it began
+    double gap_start = std::nan("");  // first sample without contact since the last touch
     std::vector<ContactEpisode> closed;
   };
+  void Close(Part* part);
   std::vector<Part> parts_;
+  std::vector<Press> presses_;
 };
 
 nlohmann::ordered_json ToJson(const IsoReport& report);

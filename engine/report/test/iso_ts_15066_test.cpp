@@ -198,8 +198,11 @@ TEST(IsoTs15066Test, NoTransientContactOnTheForehead) {
   const ContactEpisode e =
       EvaluateEpisode("head", forehead, Series(0, 0.2, [](double) { return 10.0; }), {}, 0.2,
                       false);
-  EXPECT_EQ(e.force, Verdict::kPass);
+  // No transient contact is permitted there: the force check says so as the pressure check.
+  EXPECT_EQ(e.transient, Verdict::kFail);
+  EXPECT_EQ(e.force, Verdict::kFail);
   EXPECT_EQ(e.transient_pressure, Verdict::kFail);
+  EXPECT_FALSE(ToJson(IsoReport{{e}, false, true, ""})["contacts"][0]["transient"]["permitted"].get<bool>());
   EXPECT_EQ(e.quasi_static_pressure, Verdict::kNotApplicable);
   EXPECT_FALSE(e.pass);
 }
@@ -259,14 +262,15 @@ TEST(IsoTs15066Test, AreaOutsideTableA2CarriesItsNote) {
   IsoMonitor monitor;
   monitor.AddBodyPart("foot_r", foot);
   monitor.AddBodyPart("shank_r", shin);
-  for (int i = 0; i < 20; ++i) {  // two touches of the foot, one of the shin
+  for (int i = 0; i < 200; ++i) {  // two touches of the foot (a 0.1 s gap), one of the shin
     ContactSample s;
     s.t = i * kDt;
-    s.force = s.normal_force = i == 10 ? 0 : 20;
-    monitor.Sample("foot_r", "foot", s, i == 10 ? std::vector<std::string>{} : std::vector<std::string>{"panda_link7"});
+    const bool gap = i >= 50 && i < 150;
+    s.force = s.normal_force = gap ? 0 : 20;
+    monitor.Sample("foot_r", "foot", s, gap ? std::vector<std::string>{} : std::vector<std::string>{"panda_link7"});
     monitor.Sample("shank_r", "middle_of_shin", s, {"panda_link7"});
   }
-  const IsoReport r = monitor.Report(0.02);
+  const IsoReport r = monitor.Report(0.2);
   const nlohmann::ordered_json j = ToJson(r);
   int notes = 0;
   for (const auto& c : j["contacts"]) {
@@ -320,6 +324,101 @@ TEST(IsoTs15066Test, MonitorSplitsEpisodes) {
   EXPECT_EQ(j["contacts"][0]["quasi_static"]["verdict"], "n/a");
   EXPECT_EQ(j["contacts"][1]["quasi_static"]["verdict"], "fail");
   EXPECT_NE(FormatTable(r).find("FAIL"), std::string::npos);
+}
+
+// Samples one step of a hand with two areas: `palm` and `thenar` N on them (0: not touching).
+void HandStep(IsoMonitor* m, int palm_entry, int thenar_entry, double t, double palm,
+              double thenar) {
+  for (const auto& [entry, f] : {std::pair<int, double>{palm_entry, palm}, {thenar_entry, thenar}}) {
+    ContactSample s;
+    s.t = t;
+    s.force = s.normal_force = f;
+    m->Sample(entry, s, f > 0 ? std::vector<std::string>{"panda_link7"} : std::vector<std::string>{});
+  }
+}
+
+// Tests that one continuous press that moves from the palm to the thenar is one press with
+// one transient window: 200 N on the thenar from 0.7 s into the press is judged quasi-static
+// (against 140 N, a fail), not as a new transient (against 280 N), while each area keeps its
+// own episode and limits.
+TEST(IsoTs15066Test, APressAcrossTwoAreasHasOneTransientWindow) {
+  IsoMonitor m;
+  IsoLimits palm = Hands(), thenar = Hands();
+  palm.body_area = "palm_d";
+  thenar.body_area = "thenar_d";
+  const int p = m.AddBodyPart("hand_r", palm), t = m.AddBodyPart("hand_r", thenar);
+  for (int i = 0; i < 1500; ++i) {
+    const double time = 1.0 + i * kDt;
+    HandStep(&m, p, t, time, i < 700 ? 100 : 0, i >= 700 ? 200 : 0);
+  }
+  const IsoReport r = m.Report(2.5);
+  ASSERT_EQ(r.contacts.size(), 2u);
+  const ContactEpisode& on_thenar = r.contacts[1];
+  EXPECT_EQ(on_thenar.limits.body_area, "thenar_d");
+  EXPECT_NEAR(on_thenar.t_start, 1.7, 1e-9);
+  EXPECT_NEAR(on_thenar.press_start, 1.0, 1e-9);
+  EXPECT_EQ(on_thenar.transient, Verdict::kNotApplicable);  // the press's window had passed
+  EXPECT_EQ(on_thenar.quasi_static, Verdict::kFail);
+  EXPECT_FALSE(r.pass);
+  // The palm's episode is the press's first 0.7 s: 0.5 s transient, 0.2 s quasi-static.
+  EXPECT_EQ(r.contacts[0].transient, Verdict::kPass);
+  EXPECT_EQ(r.contacts[0].quasi_static, Verdict::kPass);
+}
+
+// Tests the merge window: a 20 ms gap continues the episode and its press (one episode, the
+// transient window from the first touch), a 200 ms gap starts a new press with its own window.
+TEST(IsoTs15066Test, ShortGapsMergeAndLongGapsSplit) {
+  for (const double gap : {0.02, 0.2}) {
+    IsoMonitor m;
+    m.AddBodyPart("hand", Hands());
+    const int n = static_cast<int>(std::lround((0.4 + gap + 0.4) / kDt));
+    for (int i = 0; i < n; ++i) {
+      const double t = i * kDt;
+      const bool touching = t < 0.4 - 1e-9 || t >= 0.4 + gap - 1e-9;
+      ContactSample s;
+      s.t = t;
+      s.force = s.normal_force = touching ? 200 : 0;  // above F_qs, below 2 F_qs
+      m.Sample("hand", "", s, touching ? std::vector<std::string>{"panda_link7"}
+                                       : std::vector<std::string>{});
+    }
+    const IsoReport r = m.Report(n * kDt);
+    if (gap < kMergeWindow) {
+      ASSERT_EQ(r.contacts.size(), 1u) << "gap " << gap;
+      // Its samples after 0.5 s are quasi-static: 200 N fails against 140 N.
+      EXPECT_EQ(r.contacts[0].quasi_static, Verdict::kFail);
+    } else {
+      ASSERT_EQ(r.contacts.size(), 2u) << "gap " << gap;
+      EXPECT_NEAR(r.contacts[1].press_start, 0.6, 1e-9);
+      // Each press is 0.4 s: transient only, 200 N within 280 N.
+      EXPECT_TRUE(r.contacts[0].pass);
+      EXPECT_TRUE(r.contacts[1].pass);
+    }
+  }
+}
+
+// Tests monotonicity in speed: the same press shape compressed in time at rising approach
+// speeds (the force rises faster to a peak that grows with speed, then settles at the same
+// clamping force) never goes from FAIL to PASS.
+TEST(IsoTs15066Test, VerdictIsMonotonicInApproachSpeed) {
+  bool failed_before = false;
+  for (const double speed : {0.05, 0.1, 0.2, 0.3, 0.5, 0.8}) {
+    IsoMonitor m;
+    m.AddBodyPart("hand", Hands());
+    const double rise = 0.02 / speed;      // s: 2 cm of tissue compressed at the speed
+    const double peak = 150 + 250 * speed;  // N: the impact grows with speed (350 N at 0.8)
+    for (int i = 0; i < 2000; ++i) {
+      const double t = i * kDt;
+      double f = t < rise ? peak * t / rise : 130 + (peak - 130) * std::exp(-(t - rise) / 0.05);
+      ContactSample s;
+      s.t = t;
+      s.force = s.normal_force = f;
+      m.Sample("hand", "", s, f > 0 ? std::vector<std::string>{"panda_link7"} : std::vector<std::string>{});
+    }
+    const bool pass = m.Report(2.0).pass;
+    EXPECT_FALSE(failed_before && pass) << "FAIL at a lower speed, PASS at " << speed << " m/s";
+    failed_before = failed_before || !pass;
+  }
+  EXPECT_TRUE(failed_before) << "the fastest press should fail (peak above 2 F_qs)";
 }
 
 // Tests that bad input is named: an unknown part, a region without F_qs.
