@@ -197,15 +197,22 @@ void SceneAssembly::SetBodyPartRest(SimTK::State* s, int i, const Eigen::Vector3
 }
 
 void SceneAssembly::CheckInitialOverlaps(const std::vector<contact::PairReport>& contacts) const {
+  // Every overlapping pair is listed, deepest first: a placement is fixed in one edit, not in
+  // one probe run per pair.
+  struct Overlap {
+    double depth, tolerance;
+    std::string what;
+  };
+  std::vector<Overlap> found;
+  std::string remedy;
   for (const std::string& name : HumanGeometryNames()) {
     for (const contact::PairReport& r : contacts) {
       if ((r.link != name && r.part != name) || r.depth <= human_->overlap_tolerance) continue;
-      std::ostringstream msg;
-      msg << "sim:human '" << human_->name << "': segment '" << name << "' overlaps '"
-          << (r.link == name ? r.part : r.link) << "' by " << r.depth * 1e3
-          << " mm at the start (tolerance " << human_->overlap_tolerance * 1e3
-          << " mm): move the human (position, yaw) or the robot";
-      throw Error(msg.str());
+      found.push_back({r.depth, human_->overlap_tolerance,
+                       "sim:human '" + human_->name + "': segment '" + name + "' overlaps '" +
+                           (r.link == name ? r.part : r.link) + "'"});
+      remedy = "move the human (position, yaw) or the robot, or pose the segment's joints "
+               "(joints = {...})";
     }
   }
   for (const contact::PairReport& r : contacts) {
@@ -213,19 +220,28 @@ void SceneAssembly::CheckInitialOverlaps(const std::vector<contact::PairReport>&
       // Inside a robot link from the start (a part left without a pose at the origin, in the
       // base): the contact force would be a start-up transient, not an experiment.
       if (r.part == b.name && r.depth > b.overlap_tolerance) {
-        std::ostringstream msg;
-        msg << "body part '" << b.name << "' overlaps the robot's '" << r.link << "' by "
-            << r.depth * 1e3 << " mm at the start (tolerance " << b.overlap_tolerance * 1e3
-            << " mm): give it a pose clear of the robot";
-        throw Error(msg.str());
+        found.push_back({r.depth, b.overlap_tolerance,
+                         "body part '" + b.name + "' overlaps the robot's '" + r.link + "'"});
+        if (remedy.empty()) remedy = "give it a pose clear of the robot";
       }
       if (b.fixed || r.link != b.name || r.depth <= b.overlap_tolerance) continue;
-      std::ostringstream msg;
-      msg << "body part '" << b.name << "' overlaps '" << r.part << "' by " << r.depth * 1e3
-          << " mm at the start (tolerance " << b.overlap_tolerance * 1e3 << " mm): move it out";
-      throw Error(msg.str());
+      found.push_back({r.depth, b.overlap_tolerance,
+                       "body part '" + b.name + "' overlaps '" + r.part + "'"});
+      if (remedy.empty()) remedy = "move it out";
     }
   }
+  if (found.empty()) return;
+  std::stable_sort(found.begin(), found.end(),
+                   [](const Overlap& a, const Overlap& b) { return a.depth > b.depth; });
+  std::ostringstream msg;
+  if (found.size() > 1) msg << found.size() << " overlaps at the start, deepest first: ";
+  for (size_t i = 0; i < found.size(); ++i) {
+    msg << (i ? "; " : "") << found[i].what << " by " << found[i].depth * 1e3 << " mm"
+        << (found.size() == 1 ? " at the start" : "") << " (tolerance "
+        << found[i].tolerance * 1e3 << " mm)";
+  }
+  msg << ": " << remedy;
+  throw Error(msg.str());
 }
 
 }  // namespace clampsim::sim
