@@ -2,6 +2,7 @@
 // joint controllers.
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "common/format.h"
 #include "lua/bindings.h"
@@ -180,6 +181,22 @@ int l_fk(lua_State* L) {
   });
 }
 
+// The orientation of an IK target: `rpy` (URDF roll-pitch-yaw) or `R` (9 numbers, row by row,
+// as robot:fk gives it), not both; nullopt when neither is given.
+std::optional<Eigen::Matrix3d> TargetRotation(lua_State* L, int table, const std::string& ctx) {
+  if (HasField(L, table, "rpy") && HasField(L, table, "R"))
+    throw Error(ctx + ": give rpy or R, not both");
+  if (HasField(L, table, "rpy"))
+    return RotationFromRpy(OptVectorField(L, table, "rpy", 3, Eigen::Vector3d::Zero(), ctx));
+  if (!HasField(L, table, "R")) return std::nullopt;
+  const Eigen::VectorXd r = OptVectorField(L, table, "R", 9, Eigen::VectorXd::Zero(9), ctx);
+  Eigen::Matrix3d R;
+  R << r(0), r(1), r(2), r(3), r(4), r(5), r(6), r(7), r(8);
+  if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0)
+    throw Error(ctx + ": R is not a rotation matrix (9 numbers, row by row)");
+  return R;
+}
+
 // robot:ik{xyz, rpy | R, link = the last link, p_L = origin, q0 = q now | home}: damped least
 // squares within the joint limits (robot/inverse_kinematics.h). Returns q and {position_error,
 // rotation_error, iterations}, or nil and a message with the residual.
@@ -197,18 +214,7 @@ int l_ik(lua_State* L) {
     if (!HasField(L, 2, "xyz")) throw Error(ctx + ": xyz (the point's position in W, m) is required");
     target.p_W = OptVectorField(L, 2, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
     target.p_L = OptVectorField(L, 2, "p_L", 3, Eigen::Vector3d::Zero(), ctx);
-    if (HasField(L, 2, "rpy") && HasField(L, 2, "R"))
-      throw Error(ctx + ": give rpy or R, not both");
-    if (HasField(L, 2, "rpy"))
-      target.R_WL = RotationFromRpy(OptVectorField(L, 2, "rpy", 3, Eigen::Vector3d::Zero(), ctx));
-    if (HasField(L, 2, "R")) {
-      const Eigen::VectorXd r = OptVectorField(L, 2, "R", 9, Eigen::VectorXd::Zero(9), ctx);
-      Eigen::Matrix3d R;
-      R << r(0), r(1), r(2), r(3), r(4), r(5), r(6), r(7), r(8);  // row by row, as robot:fk
-      if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0)
-        throw Error(ctx + ": R is not a rotation matrix (9 numbers, row by row)");
-      target.R_WL = R;
-    }
+    target.R_WL = TargetRotation(L, 2, ctx);
     const Eigen::VectorXd q0 = HasField(L, 2, "q0")
                                    ? OptVectorField(L, 2, "q0", NumDofs(L), Eigen::VectorXd(), ctx)
                                    : CurrentQ(L, ctx + " (give q0, or)");
@@ -425,7 +431,7 @@ int l_ctl_set_cartesian_target(lua_State* L) {
     target.p_L = OptVectorField(L, 2, "p_L", 3, Eigen::Vector3d::Zero(), ctx);
     if (!HasField(L, 2, "xyz")) throw Error(ctx + ": xyz (the point's goal in W, m) is required");
     const Eigen::Vector3d goal = OptVectorField(L, 2, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
-    if (HasField(L, 2, "rpy") && HasField(L, 2, "R")) throw Error(ctx + ": give rpy or R, not both");
+    const std::optional<Eigen::Matrix3d> R_given = TargetRotation(L, 2, ctx);
     const double duration = OptRangeField(L, 2, "duration", 0, 0, 1e6, false, ctx + " duration (s)");
     const double n_raw = OptRangeField(L, 2, "waypoints", 50, 1, 10000, false, ctx + " waypoints");
     if (n_raw != std::floor(n_raw)) throw Error(ctx + ": waypoints must be an integer");
@@ -433,16 +439,7 @@ int l_ctl_set_cartesian_target(lua_State* L) {
     const Eigen::VectorXd q_now = c.target(sim.time());
     const Eigen::Isometry3d X_start = sim.model().CalcLinkPose(target.link, q_now);
     const Eigen::Vector3d start = X_start * target.p_L;
-    Eigen::Matrix3d R_goal = X_start.linear();
-    if (HasField(L, 2, "rpy"))
-      R_goal = RotationFromRpy(OptVectorField(L, 2, "rpy", 3, Eigen::Vector3d::Zero(), ctx));
-    if (HasField(L, 2, "R")) {
-      const Eigen::VectorXd r = OptVectorField(L, 2, "R", 9, Eigen::VectorXd::Zero(9), ctx);
-      R_goal << r(0), r(1), r(2), r(3), r(4), r(5), r(6), r(7), r(8);
-      if (!(R_goal.transpose() * R_goal).isApprox(Eigen::Matrix3d::Identity(), 1e-6) ||
-          R_goal.determinant() < 0)
-        throw Error(ctx + ": R is not a rotation matrix (9 numbers, row by row)");
-    }
+    const Eigen::Matrix3d R_goal = R_given ? *R_given : Eigen::Matrix3d(X_start.linear());
     const Eigen::Quaterniond r0(X_start.linear()), r1(R_goal);
     robot::IkOptions options;
     options.restarts = 0;  // each waypoint from the one before: one continuous branch
