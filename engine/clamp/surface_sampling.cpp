@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "common/error.h"
+#include "common/format.h"
 #include "common/interrupt.h"
 
 namespace clampsim::clamp {
@@ -151,10 +152,10 @@ std::vector<SurfaceSample> SamplePoissonDisc(const geometry::TriangleMesh& mesh,
   }
   const double diagonal = (hi - lo).norm();
   if (!(radius > 0.0) || !std::isfinite(radius))
-    throw Error(context + ": sampling radius must be > 0 m, got " + std::to_string(radius));
+    throw Error(context + ": sampling radius must be > 0 m, got " + FormatExact(radius));
   if (radius > diagonal)
-    throw Error(context + ": sampling radius " + std::to_string(radius) +
-                " m is larger than the mesh (bounding-box diagonal " + std::to_string(diagonal) +
+    throw Error(context + ": sampling radius " + FormatExact(radius) +
+                " m is larger than the mesh (bounding-box diagonal " + FormatExact(diagonal) +
                 " m)");
 
   const std::vector<geometry::TriangleMesh> shells = SplitShells(mesh);

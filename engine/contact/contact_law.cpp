@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "common/format.h"
 
 namespace clampsim::contact {
 namespace {
@@ -11,7 +12,7 @@ namespace {
 void Check(bool ok, const std::string& where, const char* field, double value,
            const char* expected) {
   if (ok) return;
-  const std::string shown = std::isnan(value) ? "nan" : std::to_string(value);
+  const std::string shown = FormatExact(value);
   throw Error(where + ": " + field + " = " + shown + " is invalid: expected " + expected);
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "common/format.h"
 
 namespace clampsim::control {
 
@@ -26,7 +27,7 @@ void JointTargetController::SetPath(const std::vector<Eigen::VectorXd>& waypoint
   }
   if (!(duration >= 0) || !std::isfinite(duration)) {
     throw Error("joint target: duration must be a finite number >= 0 s, got " +
-                std::to_string(duration));
+                FormatExact(duration));
   }
   std::vector<Eigen::VectorXd> path;
   path.reserve(waypoints.size() + 1);

@@ -22,6 +22,7 @@
 #include <assimp/scene.h>
 
 #include "common/error.h"
+#include "common/format.h"
 
 namespace clampsim::geometry {
 namespace {
@@ -381,7 +382,7 @@ TriangleMesh MakeCapsule(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, d
                          int segments_around, int rings_per_cap) {
   Require(Finite(p0) && Finite(p1), "capsule end points must be finite");
   Require(std::isfinite(radius) && radius > 0.0,
-          "capsule radius must be positive, got " + std::to_string(radius));
+          "capsule radius must be positive, got " + FormatExact(radius));
   CheckResolution(segments_around, rings_per_cap, "rings_per_cap");
 
   const double length = (p1 - p0).norm();
@@ -406,13 +407,13 @@ TriangleMesh MakeRoundedCylinder(const Eigen::Vector3d& p0, const Eigen::Vector3
                                  int rings_per_edge) {
   Require(Finite(p0) && Finite(p1), "cylinder end points must be finite");
   Require(std::isfinite(radius) && radius > 0.0,
-          "cylinder radius must be positive, got " + std::to_string(radius));
+          "cylinder radius must be positive, got " + FormatExact(radius));
   const double length = (p1 - p0).norm();
   Require(length > 1e-9 * radius, "cylinder end points must differ");
   Require(std::isfinite(edge_radius) && edge_radius >= 0.0 &&
               edge_radius <= std::min(radius, 0.5 * length),
           "cylinder edge radius must lie in [0, min(radius, length / 2)], got " +
-              std::to_string(edge_radius));
+              FormatExact(edge_radius));
   CheckResolution(segments_around, rings_per_edge, "rings_per_edge");
 
   const Eigen::Vector3d axis = (p1 - p0) / length;

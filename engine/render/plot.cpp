@@ -76,7 +76,7 @@ void CheckRange(const Range& r, bool log, const std::string& what) {
   if (std::isinf(r.lo) || std::isinf(r.hi))
     throw Error(what + ": the ends must be finite numbers (leave one open instead)");
   if (std::isfinite(r.lo) && std::isfinite(r.hi) && !(r.lo < r.hi))
-    throw Error(what + ": [" + std::to_string(r.lo) + ", " + std::to_string(r.hi) +
+    throw Error(what + ": [" + FormatExact(r.lo) + ", " + FormatExact(r.hi) +
                 "] must have lo < hi");
   if (log && ((std::isfinite(r.lo) && !(r.lo > 0)) || (std::isfinite(r.hi) && !(r.hi > 0))))
     throw Error(what + ": a log scale needs a range above 0");

@@ -245,7 +245,7 @@ void Recorder::AddSnapshot(sim::Simulation& sim, SnapshotSpec spec, SnapshotTrig
       sim.At(value, capture);
       break;
     case SnapshotTrigger::kEvery:
-      Demand(value > 0, "snapshot period " + std::to_string(value) + " s");
+      Demand(value > 0, "snapshot period " + FormatExact(value) + " s");
       sim.Every(value, capture);
       break;
     case SnapshotTrigger::kContact:

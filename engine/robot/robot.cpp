@@ -1,13 +1,13 @@
 #include "robot/robot.h"
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 
 #include <Simbody.h>
 
 #include "common/error.h"
+#include "common/format.h"
 #include "robot/simbody_builder.h"
 
 namespace clampsim::robot {
@@ -15,13 +15,6 @@ namespace {
 
 // Gaz et al. 2019 friction torque, zero at rest (panda.md):
 // tau_f = A / (1 + exp(-alpha (qdot + phi))) - A / (1 + exp(-alpha phi)).
-// Shortest round-trip form of a number, for messages.
-std::string Num(double v) {
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, r.ptr);
-}
-
 double GazFriction(const JointDriveParams& p, double qdot) {
   return p.friction_A / (1 + std::exp(-p.friction_alpha * (qdot + p.friction_phi))) -
          p.friction_A / (1 + std::exp(-p.friction_alpha * p.friction_phi));
@@ -143,17 +136,17 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
     const double max_evaluations = kEvaluationsPerStep * options_.max_integrator_steps;
     std::string what;
     if (evaluations_ > max_evaluations) {
-      what = "the control step needed more than " + Num(options_.max_integrator_steps) +
-             " integrator steps (" + Num(static_cast<double>(evaluations_)) +
+      what = "the control step needed more than " + FormatExact(options_.max_integrator_steps) +
+             " integrator steps (" + FormatExact(static_cast<double>(evaluations_)) +
              " force evaluations)";
     } else if (std::isfinite(options_.max_step_wall_time)) {
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start_).count();
       if (wall > options_.max_step_wall_time) {
-        what = "the control step took more than " + Num(options_.max_step_wall_time) +
-               " s of wall time (" + Num(static_cast<double>(evaluations_)) +
+        what = "the control step took more than " + FormatExact(options_.max_step_wall_time) +
+               " s of wall time (" + FormatExact(static_cast<double>(evaluations_)) +
                " force evaluations, about " +
-               Num(std::ceil(static_cast<double>(evaluations_) / kEvaluationsPerStep)) +
+               FormatExact(std::ceil(static_cast<double>(evaluations_) / kEvaluationsPerStep)) +
                " integrator steps)";
       }
     }
@@ -173,10 +166,10 @@ class DriveForce final : public SimTK::Force::Custom::Implementation {
         unit = units[k / n_];
       }
     }
-    budget_failure_ = "simulation diverged at t = " + Num(step_time_) + " s: " + what +
-                          " (integrated to t = " + Num(s.getTime()) +
+    budget_failure_ = "simulation diverged at t = " + FormatExact(step_time_) + " s: " + what +
+                          " (integrated to t = " + FormatExact(s.getTime()) +
                           " s); fastest-changing state: " + fastest + ", changing at " +
-                          Num(rate) + " " + unit +
+                          FormatExact(rate) + " " + unit +
                           " (bounds: max_integrator_steps, max_step_wall_time)";
     throw StepBudgetError(budget_failure_);
   }
@@ -298,12 +291,12 @@ Robot::Robot(const RobotDescription& robot, const DriveParams& drive, const Robo
   }
   // A NaN, zero or negative bound must not switch the divergence check off.
   if (!(options.max_integrator_steps >= 1) || !std::isfinite(options.max_integrator_steps))
-    throw Error("max_integrator_steps = " + Num(options.max_integrator_steps) +
+    throw Error("max_integrator_steps = " + FormatExact(options.max_integrator_steps) +
                 " must be a finite number >= 1");
   if (!(options.control_period >= 0) || !std::isfinite(options.control_period))
-    throw Error("control_period = " + Num(options.control_period) + " s must be >= 0");
+    throw Error("control_period = " + FormatExact(options.control_period) + " s must be >= 0");
   if (!(options.max_step_wall_time > 0))  // infinite: off
-    throw Error("max_step_wall_time = " + Num(options.max_step_wall_time) + " s must be > 0");
+    throw Error("max_step_wall_time = " + FormatExact(options.max_step_wall_time) + " s must be > 0");
   impl_->robot = robot;
   impl_->drive = drive;
   impl_->options = options;

@@ -180,7 +180,7 @@ TEST(ContactLawTest, BadMaterialIsNamed) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              "wall: stiffness = -5.000000 is invalid: expected a positive finite stiffness in "
+              "wall: stiffness = -5 is invalid: expected a positive finite stiffness in "
               "N/m^exponent");
   }
 }

@@ -314,7 +314,7 @@ TEST_F(ScriptTest, SceneErrorsAreNamed) {
                                       "sim:environment{ parts = { { name = 'w', box = { 1, 1, 1 }, "
                                       "material = { stiffness = -1 } } } }\n");
   EXPECT_EQ(RunForError(stiffness),
-            stiffness + ":2: sim:environment part 'w' material: stiffness = -1.000000 is invalid: "
+            stiffness + ":2: sim:environment part 'w' material: stiffness = -1 is invalid: "
                         "expected a positive finite stiffness in N/m^exponent");
   const std::string mesh = Write("mesh.lua",
                                  "local sim = clampsim.new{}\n"

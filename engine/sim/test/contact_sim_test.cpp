@@ -295,7 +295,7 @@ TEST(ContactSimTest, BadEnvironmentIsNamed) {
     sim.AddEnvironmentPart(Floor(-5, 0, 0.5));
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "environment part 'floor': stiffness = -5.000000 is invalid: "
+    EXPECT_EQ(std::string(e.what()), "environment part 'floor': stiffness = -5 is invalid: "
                                      "expected a positive finite stiffness in N/m^exponent");
   }
   sim.AddEnvironmentPart(Floor(1e4, 0, 0.5));
