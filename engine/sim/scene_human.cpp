@@ -53,8 +53,9 @@ std::string WriteMeshFile(const geometry::TriangleMesh& mesh, const std::string&
 }  // namespace
 
 // Per moving coordinate: its body and mobilizer index, gains, range in Simbody's q, and the
-// spring's rest angle, held outside the State (the loop re-initializes the integrator after
-// every change, as for the scripted external forces). Per body: the weight it carries.
+// spring's default rest angle. The rest angles a run moves (sim:human set_joint_target) live in
+// the State: one discrete variable of the force element, a Vector with one entry per joint,
+// invalidating Stage::Dynamics when it changes.
 struct SceneAssembly::HumanJoints {
   struct Joint {
     SimTK::MobilizedBodyIndex body;
@@ -78,6 +79,8 @@ struct SceneAssembly::HumanJoints {
   };
   Base base;
   std::vector<Joint> joints;
+  // The rest angles' discrete variable, allocated by the force element at realizeTopology.
+  std::shared_ptr<SimTK::DiscreteVariableIndex> rest = std::make_shared<SimTK::DiscreteVariableIndex>();
   std::vector<int> index;  // per (segment, coordinate) flattened: entry in joints, -1 if fixed
   std::vector<int> first;  // per segment: its first flattened coordinate
 };
@@ -93,32 +96,53 @@ double StopTorque(const SceneAssembly::HumanJoints::Joint& j, double q, double u
   return 0;
 }
 
+// The rest angles in `s` (HumanJoints::rest).
+const SimTK::Vector& RestAngles(const SimTK::GeneralForceSubsystem& forces,
+                                const SceneAssembly::HumanJoints& data, const SimTK::State& s) {
+  return SimTK::Value<SimTK::Vector>::downcast(forces.getDiscreteVariable(s, *data.rest)).get();
+}
+
 class HumanForceElement final : public SimTK::Force::Custom::Implementation {
  public:
-  explicit HumanForceElement(std::shared_ptr<const SceneAssembly::HumanJoints> data)
-      : data_(std::move(data)) {}
+  HumanForceElement(std::shared_ptr<const SceneAssembly::HumanJoints> data,
+                    const SimTK::GeneralForceSubsystem& forces)
+      : data_(std::move(data)), forces_(forces) {}
+
+  // The rest angles become State: their defaults now, what the run sets later.
+  void realizeTopology(SimTK::State& s) const override {
+    SimTK::Vector q0(static_cast<int>(data_->joints.size()));
+    for (size_t i = 0; i < data_->joints.size(); ++i) q0[static_cast<int>(i)] = data_->joints[i].q0;
+    *data_->rest = forces_.allocateDiscreteVariable(s, SimTK::Stage::Dynamics,
+                                                    new SimTK::Value<SimTK::Vector>(q0));
+  }
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
     const SimTK::Vector& qs = s.getQ();
     const SimTK::Vector& us = s.getU();
+    const SimTK::Vector& q0 = RestAngles(forces_, *data_, s);
     // The base: f_i = -(K_i q_i + C_i qdot_i) on each bushing coordinate (see AddHuman).
     const SceneAssembly::HumanJoints::Base& b = data_->base;
     for (int i = 0; i < 6 && !b.fixed; ++i)
       mobility_forces[b.ui[i]] -= b.K[i] * qs[b.qi[i]] + b.C[i] * us[b.ui[i]];
-    for (const auto& j : data_->joints) {
+    for (size_t i = 0; i < data_->joints.size(); ++i) {
+      const auto& j = data_->joints[i];
       const double q = qs[j.qi], u = us[j.ui];
-      mobility_forces[j.ui] += -j.K * (q - j.q0) - j.D * u + StopTorque(j, q, u);
+      mobility_forces[j.ui] +=
+          -j.K * (q - q0[static_cast<int>(i)]) - j.D * u + StopTorque(j, q, u);
     }
   }
 
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
     double pe = 0;
+    const SimTK::Vector& q0 = RestAngles(forces_, *data_, s);
     const SceneAssembly::HumanJoints::Base& b = data_->base;
     for (int i = 0; i < 6 && !b.fixed; ++i) pe += 0.5 * b.K[i] * s.getQ()[b.qi[i]] * s.getQ()[b.qi[i]];
-    for (const auto& j : data_->joints) {
+    for (size_t i = 0; i < data_->joints.size(); ++i) {
+      const auto& j = data_->joints[i];
       const double q = s.getQ()[j.qi];
-      pe += 0.5 * j.K * (q - j.q0) * (q - j.q0);
+      const double rest = q0[static_cast<int>(i)];
+      pe += 0.5 * j.K * (q - rest) * (q - rest);
       const double x = q < j.lo ? j.lo - q : (q > j.hi ? q - j.hi : 0.0);
       pe += 0.5 * kStopStiffnessFactor * j.K * x * x;
     }
@@ -129,6 +153,7 @@ class HumanForceElement final : public SimTK::Force::Custom::Implementation {
 
  private:
   std::shared_ptr<const SceneAssembly::HumanJoints> data_;
+  const SimTK::GeneralForceSubsystem& forces_;
 };
 
 SimTK::Rotation ToRotation(const Eigen::Matrix3d& R) {
@@ -284,7 +309,7 @@ void SceneAssembly::AddHuman(const HumanSpec& spec) {
   for (size_t i = 0; i < n; ++i)
     for (const human::SegmentGeometry& g : m.segments[i].geometries)
       hb.body_of_geometry[g.name] = hb.body_of[i];
-  SimTK::Force::Custom(forces_, new HumanForceElement(joints));
+  SimTK::Force::Custom(forces_, new HumanForceElement(joints, forces_));
   human_ = spec;
   human_bodies_ = std::move(hb);
   human_joints_ = joints;
@@ -360,17 +385,20 @@ double SceneAssembly::HumanJointRate(const SimTK::State& s, std::pair<int, int> 
   return j ? coord.sign * matter_.getMobilizedBody(j->body).getOneU(s, j->k) : 0.0;
 }
 
-double SceneAssembly::HumanJointRest(const SimTK::State&, std::pair<int, int> c) const {
+double SceneAssembly::HumanJointRest(const SimTK::State& s, std::pair<int, int> c) const {
   const auto& coord = human_->model.segments[c.first].coordinates[c.second];
   const HumanJoints::Joint* j = JointOf(*human_joints_, c);
-  return j ? coord.sign * j->q0 : coord.rest;
+  if (!j) return coord.rest;
+  return coord.sign * RestAngles(forces_, *human_joints_, s)[static_cast<int>(j - human_joints_->joints.data())];
 }
 
-void SceneAssembly::SetHumanJointRest(SimTK::State*, std::pair<int, int> c, double angle) const {
+void SceneAssembly::SetHumanJointRest(SimTK::State* s, std::pair<int, int> c, double angle) const {
   const auto& coord = human_->model.segments[c.first].coordinates[c.second];
-  auto* j = const_cast<HumanJoints::Joint*>(JointOf(*human_joints_, c));
+  const HumanJoints::Joint* j = JointOf(*human_joints_, c);
   if (!j) throw Error("human joint '" + coord.name + "' is fixed (fixed_joints): it cannot move");
-  j->q0 = angle / coord.sign;
+  SimTK::Vector& q0 = SimTK::Value<SimTK::Vector>::updDowncast(
+                          forces_.updDiscreteVariable(*s, *human_joints_->rest)).upd();
+  q0[static_cast<int>(j - human_joints_->joints.data())] = angle / coord.sign;
 }
 
 void SceneAssembly::AddHumanForce(int segment, const Eigen::Vector3d& p_S, const Eigen::Vector3d& f_W) {
