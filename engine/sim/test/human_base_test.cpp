@@ -340,3 +340,35 @@ TEST(HumanBaseTest, HeldBaseKeepsTheTrunkAtItsRestFrame) {
 
 }  // namespace
 }  // namespace clampsim::sim
+
+namespace clampsim::sim {
+namespace {
+
+// Tests that a joint spring's rest angle is part of the State (a discrete variable): setting it
+// in a copy of the State changes that copy's rest angle and the joint's generalized force
+// there, and leaves the original State, its force and the default rest angle as they were. So a
+// saved State carries the person's scripted posture with it.
+TEST(HumanBaseTest, JointRestAnglesLiveInTheState) {
+  const std::unique_ptr<SceneAssembly> scene = HumanScene();
+  const std::pair<int, int> elbow = scene->FindHumanCoordinate("elbow_r");
+  const SimTK::State& original = scene->default_state();
+  SimTK::State copy = original;
+  const double rest = scene->HumanJointRest(original, elbow);
+  scene->SetHumanJointRest(&copy, elbow, rest + 0.3);
+  EXPECT_NEAR(scene->HumanJointRest(copy, elbow), rest + 0.3, 1e-15);
+  EXPECT_EQ(scene->HumanJointRest(original, elbow), rest);
+  auto mobility_forces = [&](const SimTK::State& s) {
+    scene->system().realize(s, SimTK::Stage::Dynamics);
+    return SimTK::Vector(scene->system().getMobilityForces(s, SimTK::Stage::Dynamics));
+  };
+  const SimTK::Vector f_original = mobility_forces(original);
+  const SimTK::Vector f_copy = mobility_forces(copy);
+  // Exactly one generalized force differs: the elbow's, by K times the 0.3 rad of rest angle.
+  int differing = 0;
+  for (int i = 0; i < f_original.size(); ++i) differing += f_original[i] != f_copy[i];
+  EXPECT_EQ(differing, 1);
+  EXPECT_EQ(scene->HumanJointRest(scene->default_state(), elbow), rest);
+}
+
+}  // namespace
+}  // namespace clampsim::sim
