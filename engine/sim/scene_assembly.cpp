@@ -9,27 +9,39 @@
 namespace clampsim::sim {
 namespace {
 
+using ExternalForces = SimTK::Value<std::vector<ExternalPointForce>>;
+
+// The scripted point forces, read from the State's discrete variable (its default: the forces
+// added before the scene was built).
 class ExternalPointForces : public SimTK::Force::Custom::Implementation {
  public:
   ExternalPointForces(const SimTK::SimbodyMatterSubsystem& matter,
-                      const std::vector<ExternalPointForce>* forces)
-      : matter_(matter), forces_(forces) {}
+                      const SimTK::GeneralForceSubsystem& forces,
+                      const std::vector<ExternalPointForce>* defaults,
+                      std::shared_ptr<SimTK::DiscreteVariableIndex> index)
+      : matter_(matter), forces_(forces), defaults_(defaults), index_(std::move(index)) {}
+  void realizeTopology(SimTK::State& s) const override {
+    *index_ = forces_.allocateDiscreteVariable(s, SimTK::Stage::Dynamics,
+                                               new ExternalForces(*defaults_));
+  }
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
-    for (const ExternalPointForce& f : *forces_)
+    for (const ExternalPointForce& f : ExternalForces::downcast(forces_.getDiscreteVariable(s, *index_)).get())
       matter_.getMobilizedBody(f.body).applyForceToBodyPoint(s, f.p_B, f.f_G, body_forces);
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
  private:
   const SimTK::SimbodyMatterSubsystem& matter_;
-  const std::vector<ExternalPointForce>* forces_;
+  const SimTK::GeneralForceSubsystem& forces_;
+  const std::vector<ExternalPointForce>* defaults_;
+  std::shared_ptr<SimTK::DiscreteVariableIndex> index_;
 };
 
 }  // namespace
 
 SceneAssembly::SceneAssembly(const Eigen::Vector3d& gravity_W) : gravity_W_(gravity_W) {
-  SimTK::Force::Custom(forces_, new ExternalPointForces(matter_, &external_));
+  SimTK::Force::Custom(forces_, new ExternalPointForces(matter_, forces_, &external_, external_index_));
   gravity_ = SimTK::Force::Gravity(forces_, matter_,
                                    SimTK::Vec3(gravity_W.x(), gravity_W.y(), gravity_W.z()));
 }
@@ -115,17 +127,33 @@ void SceneAssembly::AddZone(const scene::Zone& zone, const scene::BodyPartDataba
   zone_db_ = db;
 }
 
-void SceneAssembly::AddExternalForce(int link, const Eigen::Vector3d& p_L,
+void SceneAssembly::PushExternalForce(SimTK::State* s, const ExternalPointForce& f) {
+  if (!built_ || s == nullptr) {
+    if (built_) throw InternalError("external force after Build without a State");
+    external_.push_back(f);
+    return;
+  }
+  ExternalForces::updDowncast(forces_.updDiscreteVariable(*s, *external_index_)).upd().push_back(f);
+}
+
+void SceneAssembly::ClearExternalForces(SimTK::State* s) {
+  if (!built_ || s == nullptr) {
+    external_.clear();
+    return;
+  }
+  ExternalForces::updDowncast(forces_.updDiscreteVariable(*s, *external_index_)).upd().clear();
+}
+
+void SceneAssembly::AddExternalForce(SimTK::State* s, int link, const Eigen::Vector3d& p_L,
                                      const Eigen::Vector3d& f_W) {
   const robot::Robot& r = robot();
   if (link < 0 || link >= static_cast<int>(r.description().links.size()))
     throw Error("external force: link index " + std::to_string(link) + " out of range");
   if (!p_L.allFinite() || !f_W.allFinite())
     throw Error("external force: the point and the force must be finite");
-  // Held outside the State: the loop re-initializes the integrator at every step anyway.
   const robot::internal::LinkFrame& frame = robot::internal::GetLinkFrame(r, link);
   const SimTK::Vec3 p_B = frame.X_BL * SimTK::Vec3(p_L.x(), p_L.y(), p_L.z());
-  external_.push_back({frame.body, p_B, SimTK::Vec3(f_W.x(), f_W.y(), f_W.z())});
+  PushExternalForce(s, {frame.body, p_B, SimTK::Vec3(f_W.x(), f_W.y(), f_W.z())});
 }
 
 void SceneAssembly::Build() {

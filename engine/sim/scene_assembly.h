@@ -42,9 +42,12 @@ class SceneAssembly {
   void AddBodyPart(const BodyPartSpec& spec);
   void AddZone(const scene::Zone& zone, const scene::BodyPartDatabase& db);
   void AddHuman(const HumanSpec& spec);
-  // Scripted pushes on a robot link; allowed at any time (they live outside the State).
-  void AddExternalForce(int link, const Eigen::Vector3d& p_L, const Eigen::Vector3d& f_W);
-  void ClearExternalForces() { external_.clear(); }
+  // Scripted pushes on a robot link or a human segment, allowed at any time. They live in the
+  // State (a discrete variable, invalidating Stage::Dynamics): `s` is the State to change once
+  // the scene is built; before Build, null, and they are the default State's.
+  void AddExternalForce(SimTK::State* s, int link, const Eigen::Vector3d& p_L,
+                        const Eigen::Vector3d& f_W);
+  void ClearExternalForces(SimTK::State* s);
 
   // Realizes the topology, builds the contact model, and sets the default state (the robot at
   // rest at q = 0 with gravity-preloaded springs). Later calls do nothing.
@@ -80,7 +83,8 @@ class SceneAssembly {
   // A scripted point force on a segment (p_S in the segment frame, f_W in W), like
   // AddExternalForce; cleared with the others.
   std::vector<std::string> HumanGeometryNames() const;  // the contact names, in order
-  void AddHumanForce(int segment, const Eigen::Vector3d& p_S, const Eigen::Vector3d& f_W);
+  void AddHumanForce(SimTK::State* s, int segment, const Eigen::Vector3d& p_S,
+                     const Eigen::Vector3d& f_W);
   struct HumanJoints;  // internal (scene_human.cpp): per moving coordinate, its rest angle
   // The human's joints pressed past their range while a robot link presses the segment beyond
   // them, as supports of the clamp truth (clamp_truth.h; engine/sim/README.md, "A segment
@@ -105,7 +109,11 @@ class SceneAssembly {
   SimTK::SimbodyMatterSubsystem matter_{system_};
   SimTK::GeneralForceSubsystem forces_{system_};
   SimTK::Force::Gravity gravity_;  // every body's, but the human's (scene_human.cpp)
+  // The external forces before Build (the default State's), and their discrete variable.
   std::vector<ExternalPointForce> external_;
+  std::shared_ptr<SimTK::DiscreteVariableIndex> external_index_ =
+      std::make_shared<SimTK::DiscreteVariableIndex>();
+  void PushExternalForce(SimTK::State* s, const ExternalPointForce& f);
   SimTK::State default_state_;
   bool built_ = false;
   std::unique_ptr<robot::Robot> robot_;

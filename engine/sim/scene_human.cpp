@@ -401,11 +401,12 @@ void SceneAssembly::SetHumanJointRest(SimTK::State* s, std::pair<int, int> c, do
   q0[static_cast<int>(j - human_joints_->joints.data())] = angle / coord.sign;
 }
 
-void SceneAssembly::AddHumanForce(int segment, const Eigen::Vector3d& p_S, const Eigen::Vector3d& f_W) {
+void SceneAssembly::AddHumanForce(SimTK::State* s, int segment, const Eigen::Vector3d& p_S,
+                                  const Eigen::Vector3d& f_W) {
   if (!p_S.allFinite() || !f_W.allFinite())
     throw Error("human force: the point and the force must be finite");
   const SimTK::MobilizedBody& b = human_bodies_.bodies[human_bodies_.body_of[segment]];
-  external_.push_back({b.getMobilizedBodyIndex(), ToVec3(human_bodies_.X_BS[segment] * p_S), ToVec3(f_W)});
+  PushExternalForce(s, {b.getMobilizedBodyIndex(), ToVec3(human_bodies_.X_BS[segment] * p_S), ToVec3(f_W)});
 }
 
 void SceneAssembly::AddHumanGeometry(std::vector<contact::BodyPartGeometry>* geometry) const {

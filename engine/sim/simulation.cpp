@@ -282,7 +282,9 @@ void Simulation::AddHumanJointTarget(const std::string& coordinate, double angle
 
 void Simulation::AddHumanForce(const std::string& segment, const Eigen::Vector3d& p_S,
                                const Eigen::Vector3d& f_W) {
-  impl_->scene.AddHumanForce(impl_->scene.FindHumanSegment(segment), p_S, f_W);
+  Impl& im = *impl_;
+  const int index = im.scene.FindHumanSegment(segment);
+  im.scene.AddHumanForce(im.scene.built() ? &im.upd_state() : nullptr, index, p_S, f_W);
 }
 
 void Simulation::UpdateHumanTargets(double t) {
@@ -460,13 +462,13 @@ void Simulation::SetNoise(const SensorNoise& noise) { impl_->noise = noise; }
 
 void Simulation::AddExternalForce(int link, const Eigen::Vector3d& p_L,
                                   const Eigen::Vector3d& f_W) {
-  impl_->scene.AddExternalForce(link, p_L, f_W);
-  impl_->contacts_valid = false;
+  Impl& im = *impl_;
+  im.scene.AddExternalForce(im.scene.built() ? &im.upd_state() : nullptr, link, p_L, f_W);
 }
 
 void Simulation::ClearExternalForces() {
-  impl_->scene.ClearExternalForces();
-  impl_->contacts_valid = false;
+  Impl& im = *impl_;
+  im.scene.ClearExternalForces(im.scene.built() ? &im.upd_state() : nullptr);
 }
 
 // --- Script hooks and outputs ---

@@ -255,9 +255,10 @@ TEST(HumanBaseTest, PushedBaseHoldsItsDeflectionAndReturnsToRest) {
   const HumanSpec person = Person();
   const double k = person.model.base_stiffness;
   const Eigen::Vector3d f_W(60, -80, 0);
-  scene->AddHumanForce(scene->FindHumanSegment("trunk"), Eigen::Vector3d::Zero(), f_W);
+  // The push lives in the State: in the default State, so every run from it is pushed.
+  scene->AddHumanForce(&scene->upd_default_state(), scene->FindHumanSegment("trunk"),
+                       Eigen::Vector3d::Zero(), f_W);
   auto run = [&](SimTK::State s, double duration, std::vector<double>* energy) {
-    s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);  // the push lives outside the State
     SimTK::RungeKuttaMersonIntegrator integ(scene->system());
     integ.setAccuracy(1e-8);
     integ.initialize(s);
@@ -277,7 +278,7 @@ TEST(HumanBaseTest, PushedBaseHoldsItsDeflectionAndReturnsToRest) {
     EXPECT_LT(std::abs(q[i]), 1e-4) << "angle " << i;
   }
 
-  scene->ClearExternalForces();
+  scene->ClearExternalForces(&pushed);
   const double e0 = MechanicalEnergy(*scene, pushed);
   EXPECT_NEAR(e0, 0.5 * f_W.squaredNorm() / k, 0.01 * e0);  // the spring's F^2 / 2k
   std::vector<double> energy;
@@ -319,9 +320,8 @@ TEST(HumanBaseTest, HeldBaseKeepsTheTrunkAtItsRestFrame) {
   };
   const Eigen::Isometry3d X_rest = trunk_pose(free_scene, free_scene.default_state());
   EXPECT_TRUE(trunk_pose(held_scene, held_scene.default_state()).isApprox(X_rest, 1e-12));
-  held_scene.AddHumanForce(trunk, Eigen::Vector3d::Zero(), Eigen::Vector3d(60, -80, 0));
   SimTK::State s = held_scene.default_state();
-  s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+  held_scene.AddHumanForce(&s, trunk, Eigen::Vector3d::Zero(), Eigen::Vector3d(60, -80, 0));
   SimTK::RungeKuttaMersonIntegrator integ(held_scene.system());
   integ.setAccuracy(1e-8);
   integ.initialize(s);
@@ -368,6 +368,25 @@ TEST(HumanBaseTest, JointRestAnglesLiveInTheState) {
   for (int i = 0; i < f_original.size(); ++i) differing += f_original[i] != f_copy[i];
   EXPECT_EQ(differing, 1);
   EXPECT_EQ(scene->HumanJointRest(scene->default_state(), elbow), rest);
+}
+
+// Tests that a scripted push is part of the State: added to a copy, it moves that copy's
+// accelerations, not the original's; cleared there, the copy moves as the original again.
+TEST(HumanBaseTest, ExternalForcesLiveInTheState) {
+  const std::unique_ptr<SceneAssembly> scene = HumanScene();
+  const SimTK::State& original = scene->default_state();
+  SimTK::State copy = original;
+  scene->AddHumanForce(&copy, scene->FindHumanSegment("hand_r"), Eigen::Vector3d::Zero(),
+                       Eigen::Vector3d(0, 20, 0));
+  auto udot = [&](const SimTK::State& s) {
+    scene->system().realize(s, SimTK::Stage::Acceleration);
+    return SimTK::Vector(s.getUDot());
+  };
+  const SimTK::Vector a_original = udot(original);
+  EXPECT_GT((udot(copy) - a_original).norm(), 1.0);
+  scene->ClearExternalForces(&copy);
+  EXPECT_EQ((udot(copy) - a_original).norm(), 0.0);
+  EXPECT_EQ((udot(scene->default_state()) - a_original).norm(), 0.0);
 }
 
 }  // namespace
