@@ -66,9 +66,9 @@ std::shared_ptr<FolderLock> FolderLock::Acquire(const std::string& dir, const st
   const std::string me = std::to_string(getpid());
   if (!previous.empty() && previous != me && !ProcessAlive(previous)) lock->took_over_ = "PID " + previous;
   const std::string text = me + "\n";
-  if (ftruncate(fd, 0) != 0 || pwrite(fd, text.data(), text.size(), 0) < 0) {
-    // The lock holds without the PID; only the message of a refused second run is poorer.
-  }
+  // A failed write leaves the lock held without the PID: only a refused run's message is poorer.
+  const bool pid_written = ftruncate(fd, 0) == 0 && pwrite(fd, text.data(), text.size(), 0) >= 0;
+  (void)pid_written;
   Held()[key] = lock;
   return lock;
 }
@@ -81,8 +81,8 @@ FolderLock::~FolderLock() {
   }
   if (fd_ >= 0) {
     // The PID goes before the lock: a later run does not mistake this ended run for a dead one.
-    if (ftruncate(fd_, 0) != 0) {
-    }
+    const bool cleared = ftruncate(fd_, 0) == 0;  // if not, a later run warns of a dead holder
+    (void)cleared;
     close(fd_);
   }
 }

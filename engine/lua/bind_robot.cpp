@@ -197,6 +197,21 @@ std::optional<Eigen::Matrix3d> TargetRotation(lua_State* L, int table, const std
   return R;
 }
 
+// The target of robot:ik and ctl:set_cartesian_target in table 2: the point `p_L` (link frame,
+// default origin) of `link` (default the last link, named in *link) at `xyz` (required), and
+// the link's orientation if rpy or R is given.
+robot::IkTarget ReadIkTarget(lua_State* L, const robot::RobotDescription& d,
+                             const std::string& ctx, std::string* link) {
+  robot::IkTarget target;
+  *link = OptStringField(L, 2, "link", d.links.back().name, ctx);
+  target.link = d.GetLinkIndex(*link, ctx);
+  if (!HasField(L, 2, "xyz")) throw Error(ctx + ": xyz (the point's position in W, m) is required");
+  target.p_W = OptVectorField(L, 2, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
+  target.p_L = OptVectorField(L, 2, "p_L", 3, Eigen::Vector3d::Zero(), ctx);
+  target.R_WL = TargetRotation(L, 2, ctx);
+  return target;
+}
+
 // robot:ik{xyz, rpy | R, link = the last link, p_L = origin, q0 = q now | home}: damped least
 // squares within the joint limits (robot/inverse_kinematics.h). Returns q and {position_error,
 // rotation_error, iterations}, or nil and a message with the residual.
@@ -206,15 +221,8 @@ int l_ik(lua_State* L) {
     const std::string ctx = "robot:ik";
     CheckKeys(L, 2, {"xyz", "rpy", "R", "link", "p_L", "q0"}, ctx);
     const sim::Simulation& sim = RobotSim(L);
-    const robot::RobotDescription& d = sim.robot().description();
-    robot::IkTarget target;
-    const std::string link =
-        OptStringField(L, 2, "link", d.links.back().name, ctx);
-    target.link = d.GetLinkIndex(link, ctx);
-    if (!HasField(L, 2, "xyz")) throw Error(ctx + ": xyz (the point's position in W, m) is required");
-    target.p_W = OptVectorField(L, 2, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
-    target.p_L = OptVectorField(L, 2, "p_L", 3, Eigen::Vector3d::Zero(), ctx);
-    target.R_WL = TargetRotation(L, 2, ctx);
+    std::string link;
+    const robot::IkTarget target = ReadIkTarget(L, sim.robot().description(), ctx, &link);
     const Eigen::VectorXd q0 = HasField(L, 2, "q0")
                                    ? OptVectorField(L, 2, "q0", NumDofs(L), Eigen::VectorXd(), ctx)
                                    : CurrentQ(L, ctx + " (give q0, or)");
@@ -424,14 +432,10 @@ int l_ctl_set_cartesian_target(lua_State* L) {
     const sim::Simulation& sim = *ref->sim;
     luaL_checktype(L, 2, LUA_TTABLE);
     CheckKeys(L, 2, {"xyz", "rpy", "R", "link", "p_L", "duration", "waypoints"}, ctx);
-    const robot::RobotDescription& d = sim.robot().description();
-    const std::string link = OptStringField(L, 2, "link", d.links.back().name, ctx);
-    robot::IkTarget target;
-    target.link = d.GetLinkIndex(link, ctx);
-    target.p_L = OptVectorField(L, 2, "p_L", 3, Eigen::Vector3d::Zero(), ctx);
-    if (!HasField(L, 2, "xyz")) throw Error(ctx + ": xyz (the point's goal in W, m) is required");
-    const Eigen::Vector3d goal = OptVectorField(L, 2, "xyz", 3, Eigen::Vector3d::Zero(), ctx);
-    const std::optional<Eigen::Matrix3d> R_given = TargetRotation(L, 2, ctx);
+    std::string link;
+    robot::IkTarget target = ReadIkTarget(L, sim.robot().description(), ctx, &link);
+    const Eigen::Vector3d goal = target.p_W;
+    const std::optional<Eigen::Matrix3d> R_given = target.R_WL;
     const double duration = OptRangeField(L, 2, "duration", 0, 0, 1e6, false, ctx + " duration (s)");
     const double n_raw = OptRangeField(L, 2, "waypoints", 50, 1, 10000, false, ctx + " waypoints");
     if (n_raw != std::floor(n_raw)) throw Error(ctx + ": waypoints must be an integer");
