@@ -10,9 +10,12 @@ local sim = clampsim.new{ duration = duration }
 local panda = sim:robot("robots/panda/panda.urdf")
 sim:environment("environments/table.lua")
 -- Facing -y at the table's side (y = 0.6): the right forearm lies along -y over the edge.
+-- `rest` lowers him until the forearm lies on the table (and lifts the hand at the wrist
+-- where it would reach into it); human:placement() says where he went.
 local human = sim:human{ sex = "male", percentile = 50, posture = "seated",
-                         position = { 0.734, 0.84, -0.94 }, yaw = -math.pi / 2,
-                         joints = { shoulder_r_flexion = 0.69, elbow_r = 0.88 } }
+                         position = { 0.734, 0.84, 0 }, yaw = -math.pi / 2,
+                         joints = { shoulder_r_flexion = 0.69, elbow_r = 0.88 },
+                         rest = { segment = "forearm_r", on = "table" } }
 sim:zones_from_human(human, { segments = { "forearm_r", "hand_r", "upper_arm_r" } })
 local home = { 0, -math.pi / 4, 0, -3 * math.pi / 4, 0, math.pi / 2, math.pi / 4 }
 panda:set_q(home)

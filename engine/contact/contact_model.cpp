@@ -16,7 +16,6 @@ constexpr int kRobotGroup = 0;
 constexpr int kEnvironmentGroup = 1;
 constexpr int kBodyPartGroup = 2;
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kTissueEdgeRadius = 0.015;  // m, see Impl::Add
 const double kProbeRadius = std::sqrt(1e-4 / kPi);  // m, see TissueModulus
 
 Shape ToShape(const robot::CollisionShapeDescription& d) {
@@ -48,6 +47,17 @@ std::pair<Shape, Eigen::Isometry3d> ToShape(const robot::CollisionPrimitive& p) 
 }
 
 }  // namespace
+
+Shape TissueShape(const Shape& shape) {
+  // Tissue has no sharp edge: a body part's box stands in for a hand, a foot or a trunk, and
+  // collides with its edges rounded. Assumption: at half the box's smallest side, at most
+  // 15 mm (half the thickness of the thesis' box hand, 3 cm; Table 3.3's m_hand).
+  constexpr double kTissueEdgeRadius = 0.015;  // m
+  Shape collided = shape;
+  if (shape.type == ShapeType::kBox && shape.edge_radius == 0)
+    collided.edge_radius = std::min(0.5 * shape.size.minCoeff(), kTissueEdgeRadius);
+  return collided;
+}
 
 struct ContactModel::Impl {
   const SimTK::SimbodyMatterSubsystem* matter = nullptr;
@@ -118,12 +128,7 @@ struct ContactModel::Impl {
     const bool moving = body != SimTK::GroundIndex;
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     if (!moving) X = robot::internal::ToIsometry(X_BG);
-    // Tissue has no sharp edge: a body part's box stands in for a hand, a foot or a trunk, and
-    // collides with its edges rounded. Assumption: at half the box's smallest side, at most
-    // 15 mm (half the thickness of the thesis' box hand, 3 cm; Table 3.3's m_hand).
-    Shape collided = shape;
-    if (group == kBodyPartGroup && shape.type == ShapeType::kBox && shape.edge_radius == 0)
-      collided.edge_radius = std::min(0.5 * shape.size.minCoeff(), kTissueEdgeRadius);
+    const Shape collided = group == kBodyPartGroup ? TissueShape(shape) : shape;
     const int id = world.Add(collided, group, X, compound);
     geoms.resize(id + 1);
     Geom& g = geoms[id];

@@ -33,6 +33,10 @@ struct EnvironmentPart {
   Material material;
 };
 
+// The shape a body part's geometry collides as: a box with its edges rounded (tissue has no
+// sharp edge), any other shape as it is.
+Shape TissueShape(const Shape& shape);
+
 // A body part in the contact model: its shape on a Simbody body (a moving mount), or fixed
 // in the world when `body` is Ground (index 0).
 struct BodyPartGeometry {

@@ -188,7 +188,7 @@ human::Anthropometry LoadAnthropometryFile(const std::string& path) {
 namespace {
 
 // sim:human{name, sex, percentile, posture, dominant, position, yaw, joints, fixed_joints, data,
-//           database, dissipation, friction, overlap_tolerance}
+//           database, dissipation, friction, overlap_tolerance, rest = {segment, on, joint}}
 int l_human(lua_State* L) {
   return Guard(L, [L] {
     SimPtr& sim = CheckSim(L, 1);
@@ -200,7 +200,8 @@ int l_human(lua_State* L) {
     const std::string ctx = "sim:human";
     CheckKeys(L, 2,
               {"name", "sex", "percentile", "posture", "dominant", "position", "yaw", "joints",
-               "fixed_joints", "data", "database", "dissipation", "friction", "overlap_tolerance"},
+               "fixed_joints", "data", "database", "dissipation", "friction", "overlap_tolerance",
+               "rest"},
               ctx);
     const human::Anthropometry table =
         LoadAnthropometry(L, ResolvePath(L, OptStringField(L, 2, "data", kDefaultTable, ctx)));
@@ -250,6 +251,22 @@ int l_human(lua_State* L) {
     spec.overlap_tolerance =
         OptRangeField(L, 2, "overlap_tolerance", spec.overlap_tolerance, 0, 1, false, ctx);
     spec.mesh_dir = MeshDir();
+    if (lua_getfield(L, 2, "rest") == LUA_TTABLE) {
+      const int r = lua_gettop(L);
+      const std::string rctx = ctx + " rest";
+      CheckKeys(L, r, {"segment", "on", "joint"}, rctx);
+      sim::RestRequest rest;
+      for (const char* key : {"segment", "on"})
+        if (!HasField(L, r, key))
+          throw Error(rctx + ": '" + key + "' is required, e.g. rest = {segment = \"forearm_r\", on = \"table\"}");
+      rest.segment = OptStringField(L, r, "segment", "", rctx);
+      rest.on = OptStringField(L, r, "on", "", rctx);
+      rest.joint = OptStringField(L, r, "joint", "", rctx);
+      spec.rest = rest;
+    } else if (!lua_isnil(L, -1)) {
+      throw Error(ctx + ": rest must be a table {segment, on [, joint]}");
+    }
+    lua_pop(L, 1);
     sim->AddHuman(spec);
     NewUserdata<HumanRef>(L, kHumanType, HumanRef{sim, spec.name});
     return 1;
@@ -421,6 +438,36 @@ int l_h_info(lua_State* L) {
   });
 }
 
+// human:placement() -> {position, moved, depth, touching, segment, on, joint, joints, posed} or nil
+int l_h_placement(lua_State* L) {
+  return Guard(L, [L] {
+    const std::optional<sim::Placement>& p = Spec(CheckHuman(L)).placement;
+    if (!p) {
+      lua_pushnil(L);
+      return 1;
+    }
+    lua_newtable(L);
+    PushVector(L, p->position);
+    lua_setfield(L, -2, "position");
+    SetNumberField(L, "moved", p->moved);
+    SetNumberField(L, "depth", p->depth);
+    SetStringField(L, "touching", p->touching);
+    SetStringField(L, "segment", p->request.segment);
+    SetStringField(L, "on", p->request.on);
+    if (!p->request.joint.empty()) SetStringField(L, "joint", p->request.joint);
+    lua_newtable(L);
+    for (const auto& [k, v] : p->joints) SetNumberField(L, k.c_str(), v);
+    lua_setfield(L, -2, "joints");
+    lua_createtable(L, static_cast<int>(p->posed.size()), 0);
+    for (size_t i = 0; i < p->posed.size(); ++i) {
+      lua_pushstring(L, p->posed[i].c_str());
+      lua_rawseti(L, -2, static_cast<int>(i) + 1);
+    }
+    lua_setfield(L, -2, "posed");
+    return 1;
+  });
+}
+
 int l_h_name(lua_State* L) {
   return Guard(L, [L] {
     lua_pushstring(L, CheckHuman(L).name.c_str());
@@ -508,6 +555,7 @@ void RegisterHuman(lua_State* L) {
                                      {"set_joint_target", l_h_set_joint_target},
                                      {"joint_trajectory", l_h_joint_trajectory},
                                      {"info", l_h_info},
+                                     {"placement", l_h_placement},
                                      {"name", l_h_name},
                                      {nullptr, nullptr}};
   luaL_newmetatable(L, kHumanType);

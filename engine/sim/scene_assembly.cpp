@@ -229,7 +229,7 @@ void SceneAssembly::CheckInitialOverlaps(const std::vector<contact::PairReport>&
   // one probe run per pair.
   struct Overlap {
     double depth, tolerance;
-    std::string what;
+    std::string what, remedy;  // remedy: of this pair alone (the human's), else the list's
   };
   std::vector<Overlap> found;
   std::string remedy;
@@ -238,9 +238,8 @@ void SceneAssembly::CheckInitialOverlaps(const std::vector<contact::PairReport>&
       if ((r.link != name && r.part != name) || r.depth <= human_->overlap_tolerance) continue;
       found.push_back({r.depth, human_->overlap_tolerance,
                        "sim:human '" + human_->name + "': segment '" + name + "' overlaps '" +
-                           (r.link == name ? r.part : r.link) + "'"});
-      remedy = "move the human (position, yaw) or the robot, or pose the segment's joints "
-               "(joints = {...})";
+                           (r.link == name ? r.part : r.link) + "'",
+                       OverlapRemedy(human_->model, name) + (r.link == name ? "" : ", or move the robot")});
     }
   }
   for (const contact::PairReport& r : contacts) {
@@ -249,12 +248,12 @@ void SceneAssembly::CheckInitialOverlaps(const std::vector<contact::PairReport>&
       // base): the contact force would be a start-up transient, not an experiment.
       if (r.part == b.name && r.depth > b.overlap_tolerance) {
         found.push_back({r.depth, b.overlap_tolerance,
-                         "body part '" + b.name + "' overlaps the robot's '" + r.link + "'"});
+                         "body part '" + b.name + "' overlaps the robot's '" + r.link + "'", ""});
         if (remedy.empty()) remedy = "give it a pose clear of the robot";
       }
       if (b.fixed || r.link != b.name || r.depth <= b.overlap_tolerance) continue;
       found.push_back({r.depth, b.overlap_tolerance,
-                       "body part '" + b.name + "' overlaps '" + r.part + "'"});
+                       "body part '" + b.name + "' overlaps '" + r.part + "'", ""});
       if (remedy.empty()) remedy = "move it out";
     }
   }
@@ -267,8 +266,9 @@ void SceneAssembly::CheckInitialOverlaps(const std::vector<contact::PairReport>&
     msg << (i ? "; " : "") << found[i].what << " by " << found[i].depth * 1e3 << " mm"
         << (found.size() == 1 ? " at the start" : "") << " (tolerance "
         << found[i].tolerance * 1e3 << " mm)";
+    if (!found[i].remedy.empty()) msg << ": " << found[i].remedy;
   }
-  msg << ": " << remedy;
+  if (!remedy.empty()) msg << ": " << remedy;
   throw Error(msg.str());
 }
 

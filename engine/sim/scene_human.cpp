@@ -6,15 +6,10 @@
 // their own weight: gravity leaves the human's bodies out.
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <cstdio>
-#include <filesystem>
 #include <sstream>
 
-#include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/format.h"
-#include "geometry/mesh.h"
 #include "robot/robot_internal.h"
 #include "sim/scene_assembly.h"
 
@@ -27,28 +22,6 @@ SimTK::Vec3 ToVec3(const Eigen::Vector3d& v) { return SimTK::Vec3(v.x(), v.y(), 
 // dissipation (s/rad). Assumption: tissue and ligaments stiffen steeply at the range's end.
 constexpr double kStopStiffnessFactor = 20;
 constexpr double kStopDissipation = 1.0;
-
-// A generated mesh as a file the collision world can load: named by its content, so that a
-// changed table never reuses a stale file, and written through a temporary name.
-std::string WriteMeshFile(const geometry::TriangleMesh& mesh, const std::string& dir,
-                          const std::string& name) {
-  uint64_t hash = 1469598103934665603ull;  // FNV-1a over the vertex and index bytes
-  auto mix = [&hash](const void* data, size_t n) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < n; ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
-  };
-  for (const auto& v : mesh.vertices) mix(v.data(), 3 * sizeof(double));
-  for (const auto& t : mesh.triangles) mix(t.data(), 3 * sizeof(int));
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
-  const std::string path = (std::filesystem::path(dir) / (name + "-" + hex + ".stl")).string();
-  if (std::filesystem::exists(path)) return path;
-  CreateParentFolder(path, "sim:human mesh");
-  const std::string temporary = TemporaryPathFor(path);
-  geometry::WriteStl(mesh, temporary, name);
-  CommitTemporary(temporary, path, "sim:human mesh");
-  return path;
-}
 
 }  // namespace
 
@@ -165,9 +138,11 @@ SimTK::Rotation ToRotation(const Eigen::Matrix3d& R) {
 
 }  // namespace
 
-void SceneAssembly::AddHuman(const HumanSpec& spec) {
+void SceneAssembly::AddHuman(const HumanSpec& requested) {
   if (built_) throw Error("sim:human: add the human before setting state or running");
   if (human_) throw Error("sim:human: this simulation already has a human (one per simulation)");
+  HumanSpec spec = requested;
+  if (spec.rest) spec.placement = PlaceHuman(&spec, *spec.rest, parts_);
   const human::HumanModel& m = spec.model;
   for (const human::Segment& seg : m.segments)
     for (const human::SegmentGeometry& g : seg.geometries) {
@@ -414,9 +389,7 @@ void SceneAssembly::AddHumanGeometry(std::vector<contact::BodyPartGeometry>* geo
     for (const human::SegmentGeometry& sg : human_->model.segments[i].geometries) {
       contact::BodyPartGeometry g;
       g.name = sg.name;
-      g.shape = sg.shape;
-      if (sg.shape.type == contact::ShapeType::kMesh)
-        g.shape = contact::Shape::Mesh(WriteMeshFile(sg.mesh, human_->mesh_dir, sg.name));
+      g.shape = SegmentGeometryShape(sg, human_->mesh_dir);
       const SimTK::MobilizedBody& b = human_bodies_.bodies[human_bodies_.body_of[i]];
       g.body = static_cast<int>(b.getMobilizedBodyIndex());
       g.X_BG = human_bodies_.X_BS[i] * sg.X_SG;

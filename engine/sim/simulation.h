@@ -17,6 +17,7 @@
 #include "contact/contact_model.h"
 #include "control/joint_controllers.h"
 #include "human/human.h"
+#include "sim/human_placement.h"
 #include "report/iso_ts_15066.h"
 #include "robot/rigid_model.h"
 #include "robot/robot.h"
@@ -80,6 +81,10 @@ struct HumanSpec {
   double dissipation = 1.0;      // contact Hunt-Crossley c, s/m. Assumption: soft tissue
   double friction = 0.5;         // skin on the robot's covers. Assumption
   double overlap_tolerance = 1e-3;  // m, allowed overlap with the scene at the start
+  // Set: the person is placed so that a segment rests on a part (human_placement.h) when
+  // added; `placement` then says where it went.
+  std::optional<RestRequest> rest;
+  std::optional<Placement> placement;
 };
 
 struct SensorNoise {  // standard deviations of additive Gaussian noise
