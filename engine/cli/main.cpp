@@ -317,7 +317,7 @@ int main(int argc, char** argv) {
   CLI::App* render = app.add_subcommand("render", "Render a scene script's set-up to PNG without running it");
   render->add_option("scene", scene, "Lua scene or experiment script")->required();
   render->add_option("--out", render_out, "Output PNG")->capture_default_str();
-  render->add_option("--camera", camera, "auto, front, side, top or iso")->capture_default_str();
+  render->add_option("--camera", camera, "auto, closeup, front, side, top or iso")->capture_default_str();
   render->add_option("--video", video, "Run the script and record it to this MP4 (ffmpeg)");
   render->add_option("--fps", fps, "Video frames per second")->capture_default_str();
   render->add_option("--speed", speed, "Simulated seconds per video second")->capture_default_str();

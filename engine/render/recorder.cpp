@@ -74,12 +74,23 @@ void TrackEvent(ImageJob* job, sim::Simulation& s) {
   }
 }
 
-// One camera for the whole video: "auto" frames the union of every frame's focus.
+// One camera for the whole video: "auto" frames the union of every frame's focus, from the
+// direction that sees the contact of the frame with the largest contact force (ContactCamera);
+// "closeup" is that frame's closeup.
 Camera VideoCamera(const sim::Simulation& sim, const VideoJob& job) {
   if (job.spec.camera_name.empty()) return job.spec.camera;
-  if (job.spec.camera_name != "auto")
-    return NamedCamera(job.spec.camera_name,
-                       BuildSceneView(sim, job.frames.front(), job.spec.overlays));
+  const SceneFrame* peak = &job.frames.front();
+  double peak_force = 0;
+  for (const SceneFrame& f : job.frames)
+    for (const contact::PairReport& c : f.contacts)
+      if (c.normal_force > peak_force) {
+        peak_force = c.normal_force;
+        peak = &f;
+      }
+  if (job.spec.camera_name != "auto") {
+    const SceneFrame& f = job.spec.camera_name == "closeup" ? *peak : job.frames.front();
+    return NamedCamera(job.spec.camera_name, BuildSceneView(sim, f, job.spec.overlays));
+  }
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30), hi = Eigen::Vector3d::Constant(-1e30);
   bool any = false;
   for (const SceneFrame& f : job.frames) {
@@ -89,8 +100,8 @@ Camera VideoCamera(const sim::Simulation& sim, const VideoJob& job) {
     hi = hi.cwiseMax(b);
     any = true;
   }
-  return any ? FocusCamera(lo, hi)
-             : NamedCamera("iso", BuildSceneView(sim, job.frames.front(), job.spec.overlays));
+  const SceneView view = BuildSceneView(sim, *peak, job.spec.overlays);
+  return any ? ContactCamera(view, lo, hi, 35, kMinFocusRadius) : NamedCamera("iso", view);
 }
 
 // Pipes the frames as raw RGB into ffmpeg (H.264 in MP4), written to a temporary name and

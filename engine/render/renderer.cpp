@@ -92,6 +92,34 @@ void DrawItems(const SceneView& view, const std::vector<const DrawItem*>& items)
   (void)view;
 }
 
+void CheckImageSize(int width, int height) {
+  for (int s : {width, height})
+    if (s < kMinImageSize || s > kMaxImageSize)
+      throw Error("render: image size " + std::to_string(width) + "x" + std::to_string(height) +
+                  " px outside [" + std::to_string(kMinImageSize) + ", " +
+                  std::to_string(kMaxImageSize) + "]");
+}
+
+// Clears a W x H buffer and loads the camera's projection and view. Near and far planes come
+// from the scene's extent seen from the eye, so depth stays precise.
+void SetUpView(const SceneView& view, const Camera& camera, int W, int H) {
+  glViewport(0, 0, W, H);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  Eigen::Vector3d lo, hi;
+  Bounds(view, &lo, &hi);
+  const double reach = (camera.eye - (lo + hi) / 2).norm() + (hi - lo).norm();
+  const double z_far = std::max(4 * reach, 10.0), z_near = std::max(1e-3, z_far * 1e-4);
+  const double top = z_near * std::tan(camera.fov_deg * M_PI / 360);
+  const double right = top * W / H;
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glFrustum(-right, right, -top, top, z_near, z_far);
+  glMatrixMode(GL_MODELVIEW);
+  LoadMatrix(LookAt(camera));
+}
+
 struct ContextDeleter {
   void operator()(osmesa_context* c) const { OSMesaDestroyContext(c); }
 };
@@ -110,17 +138,114 @@ void Camera::Validate() const {
     throw Error("camera: fov must lie in (1, 170) degrees, got " + std::to_string(fov_deg));
 }
 
-std::vector<std::string> CameraNames() { return {"auto", "front", "side", "top", "iso"}; }
+std::vector<std::string> CameraNames() { return {"auto", "closeup", "front", "side", "top", "iso"}; }
 
-Camera FocusCamera(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double fov_deg) {
+namespace {
+
+const Eigen::Vector3d kIsoDirection = Eigen::Vector3d(-0.5, -1, 0.7).normalized();
+
+// The box's bounding sphere (at least min_radius) with a 30% margin in the vertical field of
+// view, seen from the unit direction dir.
+Camera Framing(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double fov_deg,
+               const Eigen::Vector3d& dir, double min_radius) {
   Camera c;
   c.fov_deg = fov_deg;
   c.target = (lo + hi) / 2;
-  const double r = std::max(0.5 * (hi - lo).norm(), kMinFocusRadius);
-  // From the iso direction, the focus sphere with a 30% margin in the vertical field of view.
-  const Eigen::Vector3d dir = Eigen::Vector3d(-0.5, -1, 0.7).normalized();
+  const double r = std::max(0.5 * (hi - lo).norm(), min_radius);
   c.eye = c.target + 1.3 * r / std::sin(fov_deg * M_PI / 360) * dir;
+  // Looking straight down or up: the image's up is +x, as the "top" camera's.
+  if (std::abs(dir.z()) > 1 - 1e-9) c.up = Eigen::Vector3d::UnitX();
   return c;
+}
+
+// Directions to look from: 8 elevations (-15 to 90 degrees) by 16 azimuths, nearest the iso
+// view first, so a scene whose contact the iso view sees keeps the iso view.
+const std::vector<Eigen::Vector3d>& ViewDirections() {
+  static const std::vector<Eigen::Vector3d> dirs = [] {
+    std::vector<Eigen::Vector3d> d{kIsoDirection};
+    for (int e = -1; e <= 6; ++e) {
+      const double el = e * M_PI / 12;
+      for (int a = 0; a < (e == 6 ? 1 : 16); ++a) {
+        const double az = a * M_PI / 8;
+        d.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      }
+    }
+    std::stable_sort(d.begin() + 1, d.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return a.dot(kIsoDirection) > b.dot(kIsoDirection);
+    });
+    return d;
+  }();
+  return dirs;
+}
+
+// How the contact shows from `eye`, by a ray from the eye to the contact point: 0 the ray
+// meets nothing until the contact's neighbourhood (the patch and 2 cm around it), 1 it first
+// meets one of the contact's two bodies, 2 something else hides the contact.
+int Sight(const SceneView& view, const ViewContact& c, const Eigen::Vector3d& eye) {
+  const Eigen::Vector3d to = c.p_W - eye;
+  const double L = to.norm();
+  if (!(L > 0)) return 2;
+  const Eigen::Vector3d u = to / L;
+  const ViewHit hit = CastViewRay(view, eye, u, L);
+  const double near = std::max(0.02, 2 * std::sqrt(c.area / M_PI));
+  if (hit.item < 0 || hit.t >= L - near) return 0;
+  const std::string& owner = view.items[hit.item].owner;
+  return owner == c.link || owner == c.part ? 1 : 2;
+}
+
+// The first direction of the best sight of the contact, from `target` at `distance`.
+Eigen::Vector3d SeeingDirection(const SceneView& view, const ViewContact& c,
+                                const Eigen::Vector3d& target, double distance) {
+  Eigen::Vector3d best = kIsoDirection;
+  int best_sight = 3;
+  for (const Eigen::Vector3d& dir : ViewDirections()) {
+    const int sight = Sight(view, c, target + distance * dir);
+    if (sight < best_sight) {
+      best_sight = sight;
+      best = dir;
+      if (sight == 0) break;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+Camera FocusCamera(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double fov_deg) {
+  return Framing(lo, hi, fov_deg, kIsoDirection, kMinFocusRadius);
+}
+
+Camera ContactCamera(const SceneView& view, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                     double fov_deg, double min_radius) {
+  Camera c = Framing(lo, hi, fov_deg, kIsoDirection, min_radius);
+  if (const ViewContact* contact = MainContact(view)) {
+    const Eigen::Vector3d dir =
+        SeeingDirection(view, *contact, c.target, (c.eye - c.target).norm());
+    c = Framing(lo, hi, fov_deg, dir, min_radius);
+  }
+  return c;
+}
+
+bool CloseupBounds(const SceneView& view, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
+  const ViewContact* main = MainContact(view);
+  if (!main) return false;
+  // The patch (its radius, at least 1 cm), and the robot links of the contacts on the same
+  // body part within 5 cm of it.
+  const double r = std::max(0.01, std::sqrt(main->area / M_PI));
+  *lo = main->p_W - Eigen::Vector3d::Constant(r);
+  *hi = main->p_W + Eigen::Vector3d::Constant(r);
+  for (const ViewContact& c : view.contacts) {
+    if (c.part != main->part || (c.p_W - main->p_W).norm() > 0.05) continue;
+    for (const DrawItem& it : view.items) {
+      if (it.owner != c.link || it.unbounded) continue;
+      for (const Eigen::Vector3d& v : it.mesh->vertices) {
+        const Eigen::Vector3d p = it.X_WM * v;
+        *lo = lo->cwiseMin(p);
+        *hi = hi->cwiseMax(p);
+      }
+    }
+  }
+  return true;
 }
 
 Camera NamedCamera(const std::string& name, const SceneView& view, double fov_deg) {
@@ -132,12 +257,17 @@ Camera NamedCamera(const std::string& name, const SceneView& view, double fov_de
   c.fov_deg = fov_deg;
   c.target = centre;
   Eigen::Vector3d dir;
+  if (name == "closeup") {
+    Eigen::Vector3d c_lo, c_hi;
+    if (!CloseupBounds(view, &c_lo, &c_hi)) return NamedCamera("auto", view, fov_deg);
+    return ContactCamera(view, c_lo, c_hi, fov_deg, kMinCloseupRadius);
+  }
   if (name == "auto") {
     // The end-effector, the body parts, the human and the contacts; without any of them (a
     // scene with no robot, body part or human) the iso view.
     Eigen::Vector3d f_lo, f_hi;
     if (!FocusBounds(view, &f_lo, &f_hi)) return NamedCamera("iso", view, fov_deg);
-    return FocusCamera(f_lo, f_hi, fov_deg);
+    return ContactCamera(view, f_lo, f_hi, fov_deg, kMinFocusRadius);
   }
   if (name == "front") {
     dir = Eigen::Vector3d::UnitX();
@@ -147,7 +277,7 @@ Camera NamedCamera(const std::string& name, const SceneView& view, double fov_de
     dir = Eigen::Vector3d::UnitZ();
     c.up = Eigen::Vector3d::UnitX();
   } else if (name == "iso") {
-    dir = Eigen::Vector3d(-0.5, -1, 0.7).normalized();
+    dir = kIsoDirection;
   } else {
     std::string known;
     for (const std::string& k : CameraNames()) known += (known.empty() ? "" : ", ") + k;
@@ -161,11 +291,7 @@ Camera NamedCamera(const std::string& name, const SceneView& view, double fov_de
 
 Image Render(const SceneView& view, const Camera& camera, int width, int height) {
   camera.Validate();
-  for (int s : {width, height})
-    if (s < kMinImageSize || s > kMaxImageSize)
-      throw Error("render: image size " + std::to_string(width) + "x" + std::to_string(height) +
-                  " px outside [" + std::to_string(kMinImageSize) + ", " +
-                  std::to_string(kMaxImageSize) + "]");
+  CheckImageSize(width, height);
   const int W = width * kSupersample, H = height * kSupersample;
   std::unique_ptr<osmesa_context, ContextDeleter> ctx(
       OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr));
@@ -175,24 +301,8 @@ Image Render(const SceneView& view, const Camera& camera, int width, int height)
     throw Error("render: OSMesa could not bind a " + std::to_string(W) + "x" +
                 std::to_string(H) + " buffer");
 
-  glViewport(0, 0, W, H);
   glClearColor(0.93f, 0.94f, 0.96f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-
-  // Near and far planes from the scene's extent seen from the eye, so depth stays precise.
-  Eigen::Vector3d lo, hi;
-  Bounds(view, &lo, &hi);
-  const double reach = (camera.eye - (lo + hi) / 2).norm() + (hi - lo).norm();
-  const double z_far = std::max(4 * reach, 10.0), z_near = std::max(1e-3, z_far * 1e-4);
-  const double top = z_near * std::tan(camera.fov_deg * M_PI / 360);
-  const double right = top * W / H;
-  glMatrixMode(GL_PROJECTION);
-  glLoadIdentity();
-  glFrustum(-right, right, -top, top, z_near, z_far);
-  glMatrixMode(GL_MODELVIEW);
-  LoadMatrix(LookAt(camera));
+  SetUpView(view, camera, W, H);
 
   // Lights fixed in the world (so a view's shading depends on the camera only through the
   // eye): a key light from above, behind-right of a robot facing +x, and a weaker fill from the opposite side.
@@ -277,6 +387,51 @@ Image Render(const SceneView& view, const Camera& camera, int width, int height)
     DrawLabel(view.label, 2 * scale, 2 * scale, scale, &img);
   }
   return img;
+}
+
+Eigen::Vector2d ProjectToPixel(const Camera& c, int width, int height, const Eigen::Vector3d& p_W) {
+  const Eigen::Vector3d f = (c.target - c.eye).normalized();
+  const Eigen::Vector3d right = f.cross(c.up).normalized(), up = right.cross(f);
+  const Eigen::Vector3d d = p_W - c.eye;
+  const double t = std::tan(c.fov_deg * M_PI / 360) * d.dot(f);
+  const double x = d.dot(right) / (t * width / height), y = d.dot(up) / t;
+  return {(x + 1) / 2 * width, (1 - y) / 2 * height};
+}
+
+std::vector<int> RenderItemIds(const SceneView& view, const Camera& camera, int width, int height) {
+  camera.Validate();
+  CheckImageSize(width, height);
+  std::unique_ptr<osmesa_context, ContextDeleter> ctx(
+      OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr));
+  if (!ctx) throw Error("render: OSMesa could not create a context");
+  std::vector<uint8_t> buffer(static_cast<size_t>(width) * height * 4);
+  if (!OSMesaMakeCurrent(ctx.get(), buffer.data(), GL_UNSIGNED_BYTE, width, height))
+    throw Error("render: OSMesa could not bind a buffer");
+  glClearColor(0, 0, 0, 1);
+  SetUpView(view, camera, width, height);
+  glDisable(GL_LIGHTING);
+  glDisable(GL_DITHER);
+  std::vector<DrawItem> solids;  // each opaque solid in its own colour: its index + 1
+  std::vector<int> index;
+  for (size_t i = 0; i < view.items.size(); ++i) {
+    const DrawItem& it = view.items[i];
+    if (it.owner.empty() || it.on_top || !(it.rgba(3) >= 1)) continue;
+    const int id = static_cast<int>(i) + 1;
+    solids.push_back(it);
+    solids.back().rgba = Eigen::Vector4d((id & 255) / 255.0, ((id >> 8) & 255) / 255.0,
+                                         ((id >> 16) & 255) / 255.0, 1);
+  }
+  std::vector<const DrawItem*> ptrs;
+  for (const DrawItem& d : solids) ptrs.push_back(&d);
+  DrawItems(view, ptrs);
+  glFinish();
+  std::vector<int> ids(static_cast<size_t>(width) * height, -1);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const uint8_t* p = &buffer[(static_cast<size_t>(height - 1 - y) * width + x) * 4];
+      ids[static_cast<size_t>(y) * width + x] = (p[0] | (p[1] << 8) | (p[2] << 16)) - 1;
+    }
+  return ids;
 }
 
 }  // namespace clampsim::render

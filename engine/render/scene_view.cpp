@@ -120,12 +120,14 @@ void AddRobot(const sim::Simulation& sim, const Eigen::VectorXd& q, const Eigen:
       for (size_t k = 0; k < link.mesh_paths.size(); ++k) {
         DrawItem d{CachedMesh(link.mesh_paths[k]), X_WL * link.X_LM[k], rgba};
         d.focus = focus;
+        d.owner = link.name;
         view->items.push_back(d);
       }
     } else {
       for (const auto& c : link.collisions) {
         DrawItem d{CollisionMesh(c), X_WL * c.X_LG, rgba};
         d.focus = focus;
+        d.owner = link.name;
         view->items.push_back(d);
       }
     }
@@ -190,6 +192,7 @@ SceneView BuildSceneView(const sim::Simulation& sim, const SceneFrame& frame,
     const bool plane = p.shape.type == contact::ShapeType::kPlane;
     DrawItem item{ShapeMesh(p.shape), p.X_WP, plane ? kFloorColour : kEnvironmentColour};
     item.unbounded = plane;
+    item.owner = p.name;
     view.items.push_back(item);
   }
   for (size_t i = 0; i < sim.body_parts().size(); ++i) {
@@ -198,6 +201,7 @@ SceneView BuildSceneView(const sim::Simulation& sim, const SceneFrame& frame,
     if (i < frame.p_WP.size()) X_WP.translation() = frame.p_WP[i];
     DrawItem d{ShapeMesh(b.item.shape), X_WP, kSkinColour};
     d.focus = true;
+    d.owner = b.name;
     view.items.push_back(d);
   }
   if (const sim::HumanSpec* h = sim.human()) {
@@ -215,6 +219,7 @@ SceneView BuildSceneView(const sim::Simulation& sim, const SceneFrame& frame,
                            : ShapeMesh(g.shape);
         DrawItem d{std::move(mesh), X_WS * g.X_SG, kSkinColour};
         d.focus = true;
+        d.owner = g.name;
         view.items.push_back(d);
       }
     }
@@ -234,7 +239,13 @@ SceneView BuildSceneView(const sim::Simulation& sim, const SceneFrame& frame,
       view.items.push_back(d);
     }
   }
-  if (frame.q_d.size() > 0 && sim.has_robot()) AddRobot(sim, frame.q_d, kGhostColour, &view);
+  if (frame.q_d.size() > 0 && sim.has_robot()) {
+    const size_t first = view.items.size();
+    AddRobot(sim, frame.q_d, kGhostColour, &view);
+    for (size_t i = first; i < view.items.size(); ++i) view.items[i].owner.clear();  // hides nothing
+  }
+  for (const contact::PairReport& c : frame.contacts)
+    view.contacts.push_back({c.p_WC, c.link, c.part, c.normal_force, c.area});
   // Contact points are framed by the "auto" camera even when not drawn.
   static const MeshPtr dot = std::make_shared<TriangleMesh>(geometry::MakeCapsule(
       Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.008, 16, 4));
@@ -307,6 +318,45 @@ bool FocusBounds(const SceneView& view, Eigen::Vector3d* lo, Eigen::Vector3d* hi
     }
   }
   return lo->x() <= hi->x();
+}
+
+ViewHit CastViewRay(const SceneView& view, const Eigen::Vector3d& origin,
+                    const Eigen::Vector3d& dir, double length) {
+  ViewHit hit;
+  double best = length;
+  for (size_t i = 0; i < view.items.size(); ++i) {
+    const DrawItem& it = view.items[i];
+    if (it.owner.empty() || it.on_top || !(it.rgba(3) >= 1)) continue;
+    // In the item's frame: one transform per item, not per vertex.
+    const Eigen::Isometry3d X_MW = it.X_WM.inverse();
+    const Eigen::Vector3d o = X_MW * origin, d = X_MW.linear() * dir;
+    for (const Eigen::Vector3i& tri : it.mesh->triangles) {
+      const Eigen::Vector3d& a = it.mesh->vertices[tri(0)];
+      const Eigen::Vector3d e1 = it.mesh->vertices[tri(1)] - a, e2 = it.mesh->vertices[tri(2)] - a;
+      const Eigen::Vector3d p = d.cross(e2);
+      const double det = e1.dot(p);
+      if (std::abs(det) < 1e-18) continue;  // the ray in the triangle's plane
+      const Eigen::Vector3d s = o - a;
+      const double u = s.dot(p) / det;
+      if (u < 0 || u > 1) continue;
+      const Eigen::Vector3d q = s.cross(e1);
+      const double v = d.dot(q) / det;
+      if (v < 0 || u + v > 1) continue;
+      const double t = e2.dot(q) / det;
+      if (t > 0 && t < best) {
+        best = t;
+        hit = {static_cast<int>(i), t};
+      }
+    }
+  }
+  return hit;
+}
+
+const ViewContact* MainContact(const SceneView& view) {
+  const ViewContact* main = nullptr;
+  for (const ViewContact& c : view.contacts)
+    if (!main || c.normal_force > main->normal_force) main = &c;
+  return main;
 }
 
 }  // namespace clampsim::render

@@ -44,12 +44,37 @@ struct DrawItem {
   bool on_top = false;     // overlays that stay visible through solids (contact points)
   bool focus = false;      // framed by the "auto" camera: end-effector, body parts, contacts
   bool ghost_hidden = false;  // depth-tested, and its hidden parts drawn faint (force arrows)
+  // What the item draws: a robot link's, an environment part's, a body part's or a human
+  // segment geometry's name (as contacts name them); empty for overlays, which hide nothing.
+  std::string owner = {};
+};
+
+// A contact of the instant, as the cameras that look at contacts need it.
+struct ViewContact {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  std::string link, part;   // PairReport's names
+  double normal_force = 0;  // N
+  double area = 0;          // m^2, the patch's
 };
 
 struct SceneView {
   std::vector<DrawItem> items;
   std::string label;  // drawn in the top-left corner when not empty
+  std::vector<ViewContact> contacts;
 };
+
+// The first solid a ray meets: the opaque items with an owner (the robot, the environment,
+// the body parts, the human; not overlays, not a translucent ghost), triangle by triangle
+// (Moller and Trumbore 1997), from `origin` along the unit `dir` within `length` m. item -1
+// when it meets none; t its distance.
+struct ViewHit {
+  int item = -1;
+  double t = 0;
+};
+ViewHit CastViewRay(const SceneView& view, const Eigen::Vector3d& origin,
+                    const Eigen::Vector3d& dir, double length);
+// The contact the contact cameras look at: the largest normal force (nullptr without one).
+const ViewContact* MainContact(const SceneView& view);
 
 // The varying state of one instant, as much as a view needs.
 struct SceneFrame {
