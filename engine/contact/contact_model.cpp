@@ -281,15 +281,15 @@ struct ContactModel::Impl {
   }
 
   // A pair with a mesh: at least Hertz's disc for the radii it stands for (`disc_radius`, the
-  // FallbackRadius with the mesh's smallest curvature radius) at the pair's depth, pi R depth,
-  // the patch of the smooth surface where the rays see one facet's corner. Primitives are
-  // measured exactly: none.
-  double MinPatchArea(const Evaluated& e, double disc_radius) const {
+  // FallbackRadius with the mesh's smallest curvature radius; HertzDisc for the force with the
+  // tissue's modulus, else at the pair's depth), the patch of the smooth surface where the rays
+  // see one facet's corner. Primitives are measured exactly: none.
+  double MinPatchArea(const Evaluated& e, double disc_radius, double modulus) const {
     if (!world.is_mesh(e.geom_a) && !world.is_mesh(e.geom_b)) return 0;
     // A sharp box's edge may be what touches: no bound (a plane, flat, takes the reach).
     for (const int g : {e.geom_a, e.geom_b})
       if (world.is_sharp_box(g)) return 0;
-    return kPi * disc_radius * e.patch.depth;
+    return HertzDisc(e.patch.depth, e.normal_force, disc_radius, modulus).area;
   }
 
   // The effective modulus E* of the tissue side of a pair (0: no tissue, or a contact law that
@@ -325,15 +325,16 @@ struct ContactModel::Impl {
                         ((world.group(e.geom_a) == kRobotGroup && geoms[e.geom_b].tissue) ||
                          (world.group(e.geom_b) == kRobotGroup && geoms[e.geom_a].tissue));
     const double disc_radius = FallbackRadius(e.geom_a, e.geom_b);
+    const double modulus = TissueModulus(e);
     const PatchPressure patch =
         judged ? EstimatePatch(
                      [&](const Eigen::Vector3d& p_W) {
                        return world.Overlap(e.geom_a, e.geom_b, e.patch.n_W, p_W);
                      },
                      e.patch.p_WC, e.patch.n_W, e.patch.depth, e.normal_force,
-                     world.PairReach(e.geom_a, e.geom_b), disc_radius, MinPatchArea(e, disc_radius),
-                     TissueModulus(e))
-               : HertzDisc(e.patch.depth, e.normal_force, disc_radius);
+                     world.PairReach(e.geom_a, e.geom_b), disc_radius,
+                     MinPatchArea(e, disc_radius, modulus), modulus)
+               : HertzDisc(e.patch.depth, e.normal_force, disc_radius, modulus);
     r.area = patch.area;
     r.pressure = patch.mean_pressure;
     r.peak_pressure = patch.peak_pressure;

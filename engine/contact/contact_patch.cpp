@@ -16,8 +16,9 @@ constexpr int kRows = 8;        // chords across the patch
 constexpr int kRowSamples = 9;  // uniform samples along a row, before its crossings are refined
 constexpr int kRowBisections = 6;
 constexpr int kChordNodes = 6;  // nodes of the pressure integral along a chord
-// The deepest Hertz depth taken, in overlaps (EstimatePatch with a modulus): beyond it the
-// shapes' gap far from their contact would shape the patch.
+// The deepest Hertz depth measured, in overlaps (EstimatePatch with a modulus): beyond it the
+// shapes' gap far from their contact would shape the patch, so a lighter touch's patch is the
+// one measured there, scaled to Hertz's depth as a quadric's (Measure).
 constexpr double kHertzDepthReach = 10;
 
 struct Sampler {
@@ -138,8 +139,8 @@ Integrals IntegrateRows(Sampler& f, const Eigen::Vector3d& c, const Eigen::Vecto
   return out;
 }
 
-PatchPressure Fallback(double depth, double normal_force, double radius, int rays) {
-  PatchPressure p = HertzDisc(depth, normal_force, radius);
+PatchPressure Fallback(double depth, double normal_force, double radius, double modulus, int rays) {
+  PatchPressure p = HertzDisc(depth, normal_force, radius, modulus);
   p.rays = -rays;
   return p;
 }
@@ -150,17 +151,36 @@ PatchPressure Fallback(double depth, double normal_force, double radius, int ray
 // its extent, and second differences its curvature: the principal directions (u the flattest)
 // and, given the tissue's modulus, the kind of contact and Hertz's depth d for the force
 // (contact_patch.h). Then rows across the patch where the overlap exceeds o_c - d / 2.
-bool Measure(Sampler& f, const Eigen::Vector3d& c, double o_c, const Eigen::Vector3d& t1,
+bool Measure(Sampler& f, Eigen::Vector3d c, double o_c, const Eigen::Vector3d& t1,
              const Eigen::Vector3d& t2, double max_extent, double modulus, double normal_force,
-             Integrals* out, double* d_patch) {
+             Integrals* out, double* d_patch, double* area_scale) {
   const double level0 = 0.5 * o_c;
   const double s0 = std::min(max_extent, std::sqrt(o_c * max_extent)) / 8;
   std::array<double, kStar> e{};
   std::array<Eigen::Vector3d, kStar> d;
-  for (int k = 0; k < kStar; ++k) {
-    const double a = k * 2 * kPi / kStar;
-    d[k] = std::cos(a) * t1 + std::sin(a) * t2;
-    e[k] = Extent(f, c, d[k], level0, s0, max_extent);
+  auto star = [&] {
+    for (int k = 0; k < kStar; ++k) {
+      const double a = k * 2 * kPi / kStar;
+      d[k] = std::cos(a) * t1 + std::sin(a) * t2;
+      e[k] = Extent(f, c, d[k], level0, s0, max_extent);
+    }
+  };
+  star();
+  // A centre far off the middle of the patch's longest chord (ODE's point at one end of a line
+  // contact, a capsule's side on a face, where the overlap is as deep along the whole line):
+  // the middle of that chord instead, so that the curvature there is the line's, not the
+  // mean of the line's and its end cap's.
+  int longest = 0;
+  for (int k = 1; k < kStar / 2; ++k)
+    if (e[k] + e[k + kStar / 2] > e[longest] + e[longest + kStar / 2]) longest = k;
+  const double chord = e[longest] + e[longest + kStar / 2];
+  const double off = 0.5 * (e[longest] - e[longest + kStar / 2]);
+  if (chord > 0 && std::abs(off) > 0.2 * chord) {
+    const Eigen::Vector3d middle = c + off * d[longest];
+    if (f.At(middle) >= 0.9 * o_c) {
+      c = middle;
+      star();
+    }
   }
   // (A patch that ends at its centre on one side, a face's rim, has extent 0 there.)
   double h = INFINITY, e_max = 0;
@@ -187,9 +207,11 @@ bool Measure(Sampler& f, const Eigen::Vector3d& c, double o_c, const Eigen::Vect
   // a line where one curvature is below a twentieth of the other, else a point.
   const bool is_flat = 0.5 * k_large * e_max * e_max < 0.1 * o_c;
   *d_patch = o_c;
+  *area_scale = 1;
   if (modulus > 0 && !is_flat) {
     double d_hertz;
-    if (k_small < 0.05 * k_large) {
+    const bool line = k_small < 0.05 * k_large;
+    if (line) {
       // A line contact of length L: b^2 = 4 F R / (pi L E*) = R d (eq. 4.43 and above).
       const double length = Extent(f, c, u, level0, s0, max_extent) +
                             Extent(f, c, -u, level0, s0, max_extent);
@@ -201,8 +223,14 @@ bool Measure(Sampler& f, const Eigen::Vector3d& c, double o_c, const Eigen::Vect
     }
     // Light touches need a Hertz depth beyond the overlap (the linear law is stiffer than
     // Hertz's at small depths): the shapes' gap says where they would touch, up to
-    // kHertzDepthReach overlaps.
-    if (std::isfinite(d_hertz) && d_hertz > 0) *d_patch = std::min(d_hertz, kHertzDepthReach * o_c);
+    // kHertzDepthReach overlaps; lighter still, the patch measured there grows to Hertz's
+    // depth as a quadric's does, its area as d for a point contact (a^2 = R d), as sqrt(d) for
+    // a line (b^2 = R d, its length kept). So its pressure falls with the force, as Hertz's
+    // (p ~ F^(1/3)), instead of staying at the pressure the reach's depth gives.
+    if (std::isfinite(d_hertz) && d_hertz > 0) {
+      *d_patch = std::min(d_hertz, kHertzDepthReach * o_c);
+      if (d_hertz > *d_patch) *area_scale = line ? std::sqrt(d_hertz / *d_patch) : d_hertz / *d_patch;
+    }
   }
   const double level = o_c - 0.5 * *d_patch;
   // The star's reach scaled to this depth (a curved patch grows as sqrt(d)).
@@ -251,9 +279,13 @@ PatchPressure MeasurePatch(const OverlapAt& overlap, const Eigen::Vector3d& p_WC
 
 }  // namespace
 
-PatchPressure HertzDisc(double depth, double normal_force, double radius) {
+PatchPressure HertzDisc(double depth, double normal_force, double radius, double modulus) {
   PatchPressure p;
-  p.area = kPi * std::max(depth, 1e-9) * std::max(radius, 1e-4);
+  const double R = std::max(radius, 1e-4);
+  // a^2 = R d at the depth; for the force, a = (3 F R / 4 E*)^(1/3) (Johnson eq. 4.22).
+  p.area = modulus > 0 && normal_force > 0 ? kPi * std::pow(3 * normal_force * R / (4 * modulus), 2.0 / 3)
+                                           : kPi * std::max(depth, 1e-9) * R;
+  p.area = std::max(p.area, 1e-12);
   p.mean_pressure = normal_force / p.area;
   p.peak_pressure = 1.5 * p.mean_pressure;
   p.overlap = depth;
@@ -306,35 +338,36 @@ PatchPressure MeasurePatch(const OverlapAt& overlap, const Eigen::Vector3d& p_WC
       }
       if (!(f.o_max > o_from)) step *= 0.5;
     }
-    if (!std::isfinite(f.o_max)) return Fallback(depth, normal_force, fallback_radius, f.evaluations);
+    if (!std::isfinite(f.o_max)) return Fallback(depth, normal_force, fallback_radius, modulus, f.evaluations);
     // Shapes that the rays see apart (a rounded edge that recedes past ODE's sharp one): the
     // fallback's disc, not a patch of a shape moved into contact.
-    if (!(f.o_max > 0)) return Fallback(depth, normal_force, fallback_radius, f.evaluations);
+    if (!(f.o_max > 0)) return Fallback(depth, normal_force, fallback_radius, modulus, f.evaluations);
     c = f.p_max;
     f.shift = std::max(depth - f.o_max, 0.0);
     f.o_max += f.shift;
     o_c = f.o_max;
-    if (!(o_c > 0)) return Fallback(depth, normal_force, fallback_radius, f.evaluations);
+    if (!(o_c > 0)) return Fallback(depth, normal_force, fallback_radius, modulus, f.evaluations);
   }
   Integrals in;
-  double d_patch = o_c;
-  if (!Measure(f, c, o_c, t1, t2, max_extent, modulus, normal_force, &in, &d_patch))
-    return Fallback(depth, normal_force, fallback_radius, f.evaluations);
+  double d_patch = o_c, area_scale = 1;
+  if (!Measure(f, c, o_c, t1, t2, max_extent, modulus, normal_force, &in, &d_patch, &area_scale))
+    return Fallback(depth, normal_force, fallback_radius, modulus, f.evaluations);
   // A centre well off the deepest point (a tilted face, whose deepest corner is off the
   // points' centroid): once more about the deepest point sampled.
   if (f.o_max > 1.2 * o_c) {
     c = f.p_max;
     o_c = f.o_max;
-    if (!Measure(f, c, o_c, t1, t2, max_extent, modulus, normal_force, &in, &d_patch))
-      return Fallback(depth, normal_force, fallback_radius, f.evaluations);
+    if (!Measure(f, c, o_c, t1, t2, max_extent, modulus, normal_force, &in, &d_patch, &area_scale))
+      return Fallback(depth, normal_force, fallback_radius, modulus, f.evaluations);
   }
   PatchPressure p;
-  p.area = in.area;
-  p.mean_pressure = normal_force / in.area;
-  // p0 sqrt((o - level) / (o_max - level)) integrates to F.
-  p.peak_pressure = std::max(
-      normal_force * std::sqrt(std::max(f.o_max, o_c) - (o_c - 0.5 * d_patch)) / in.profile,
-      p.mean_pressure);
+  p.area = in.area * area_scale;
+  p.mean_pressure = normal_force / p.area;
+  // p0 sqrt((o - level) / (o_max - level)) integrates to F; a scaled patch keeps the ratio of
+  // its peak to its mean (Hertz's profile has the same shape at every depth).
+  const double peak_measured =
+      normal_force * std::sqrt(std::max(f.o_max, o_c) - (o_c - 0.5 * d_patch)) / in.profile;
+  p.peak_pressure = std::max(peak_measured * in.area / p.area, p.mean_pressure);
   p.overlap = o_c;
   p.rays = f.evaluations;
   return p;

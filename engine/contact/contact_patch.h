@@ -48,8 +48,8 @@ using OverlapAt = std::function<double(const Eigen::Vector3d& p_W)>;
 // (ODE's point lies off the overlap), the deepest of a few points about it is taken instead.
 // Every touching pair gets an area: a pair whose overlap the rays miss entirely (ODE's sharp
 // box edge on a body part whose box the rays see rounded, collision_world.h SetEdgeRadius) gets
-// Hertz's disc for a sphere of `fallback_radius` (the rounded edge's) at the pair's depth,
-// pi R depth, and its peak 1.5 x the mean, flagged by rays < 0 in the result.
+// Hertz's disc for a sphere of `fallback_radius` (the rounded edge's; HertzDisc, for the force
+// when `modulus` is given, else at the pair's depth), flagged by rays < 0 in the result.
 // `modulus` > 0 (the tissue's effective modulus E*, Pa) makes the patch Hertz's for the force
 // rather than for the overlap: where the contact law's overlap is the whole deflection of a
 // body part (ISO/TS 15066's k_eff), Hertz's law with E* gives the depth that carries F, and the
@@ -65,8 +65,10 @@ PatchPressure EstimatePatch(const OverlapAt& overlap, const Eigen::Vector3d& p_W
                             double max_extent, double fallback_radius, double min_area = 0,
                             double modulus = 0);
 
-// Hertz's disc for a sphere of radius R at a depth, pi R depth, with its peak 1.5 x the mean:
-// the patch of a pair that is not measured (and the fallback above), flagged by rays = 0.
-PatchPressure HertzDisc(double depth, double normal_force, double radius);
+// Hertz's disc for a sphere of radius R with its peak 1.5 x the mean: at a depth, pi R depth,
+// or, given the tissue's modulus E* (> 0), for the force, pi (3 F R / 4 E*)^(2/3), so that its
+// pressure falls with the force as Hertz's does. The patch of a pair that is not measured
+// (and the fallback above, with the modulus given there), flagged by rays = 0.
+PatchPressure HertzDisc(double depth, double normal_force, double radius, double modulus = 0);
 
 }  // namespace clampsim::contact

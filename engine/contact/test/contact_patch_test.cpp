@@ -315,3 +315,58 @@ TEST(ContactPatchTest, RoundedTissueBoxEdgeIsACylinder) {
 
 }  // namespace
 }  // namespace clampsim::contact
+namespace clampsim::contact {
+namespace {
+
+// The tissue of a hand area: k = 2 k_eff = 1.5e5 N/m (bodyparts/database.lua's hands region,
+// 75 kN/m), E* = k / (2 a) for the 1 cm^2 probe (contact_model.cpp TissueModulus).
+constexpr double kTissueK = 1.5e5;
+const double kTissueE = kTissueK / (2 * std::sqrt(1e-4 / kPi));
+
+// Tests that a touch too light for the rays to measure at Hertz's depth (more than
+// kHertzDepthReach overlaps) still gets Hertz's patch for its force: a sphere under the linear
+// law's force k o, from 0.015 N to 150 N, has a = (3 F R / 4 E*)^(1/3) and p0 = 3 F / (2 pi
+// a^2) (eqs. 4.22-4.23) within 2%, so its pressure falls with the force (p0 ~ F^(1/3)) instead
+// of staying at the reach's. (Up to 15 N: at 150 N a = 0.39 R, where the sphere is no longer
+// Hertz's paraboloid.)
+TEST(ContactPatchTest, LightTouchesFollowHertzDownToNoForce) {
+  const double R = 0.012;
+  for (const double o : {1e-7, 1e-6, 1e-5, 1e-4}) {
+    Press press;
+    const double F = kTissueK * o;
+    const PatchPressure p = press.Run(Shape::Sphere(R), At({0, 0, R - o}), F, kTissueE);
+    const double a = std::cbrt(3 * F * R / (4 * kTissueE));
+    SCOPED_TRACE("overlap " + std::to_string(o));
+    EXPECT_NEAR(p.area, kPi * a * a, 0.02 * kPi * a * a);
+    EXPECT_NEAR(p.peak_pressure, 1.5 * F / (kPi * a * a), 0.02 * 1.5 * F / (kPi * a * a));
+  }
+}
+
+// Tests that a capsule's side lying on tissue is a line contact however ODE places its point
+// on the line (at the middle, or at an end of the cylinder, where ODE's capsule-box collider
+// may put it): b = sqrt(4 F R / (pi L E*)) (eq. 4.43) over the length the patch's star
+// measures at half the overlap (the cylinder and sqrt(R o) of each cap), plus the caps' two
+// half discs of radius b, within 2%, the same from both points.
+TEST(ContactPatchTest, CapsuleSideIsALineContactFromAnyPointOnIt) {
+  const double R = 0.012, L = 0.05;
+  const Eigen::Matrix3d along_x = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (const double o : {1e-6, 1e-4, 1e-3}) {
+    CollisionWorld world;
+    const int a = world.Add(Shape::Capsule(R, L), 0, At({0, 0, R - o}, along_x));
+    const int b = world.Add(Shape::Box(1, 1, 0.2), 1, At({0, 0, -0.1}));
+    const double F = kTissueK * o;
+    const Eigen::Vector3d n(0, 0, 1);
+    const OverlapAt overlap = [&](const Eigen::Vector3d& x) { return world.Overlap(a, b, n, x); };
+    const double L_star = L + 2 * std::sqrt(R * o);
+    const double half_width = std::sqrt(4 * F * R / (kPi * L_star * kTissueE));
+    const double expected = 2 * half_width * L + kPi * half_width * half_width;
+    for (const double x : {0.0, L / 2, -L / 2}) {
+      SCOPED_TRACE("overlap " + std::to_string(o) + ", point at x " + std::to_string(x));
+      const PatchPressure p = EstimatePatch(overlap, {x, 0, 0}, n, o, F, world.PairReach(a, b), R, 0, kTissueE);
+      EXPECT_NEAR(p.area, expected, 0.02 * expected);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace clampsim::contact
