@@ -191,10 +191,11 @@ Shape Shape::Capsule(double r, double length) {
   s.size << r, length, 0;
   return s;
 }
-Shape Shape::Cylinder(double r, double length) {
+Shape Shape::Cylinder(double r, double length, double edge_radius) {
   Shape s;
   s.type = ShapeType::kCylinder;
   s.size << r, length, 0;
+  s.edge_radius = edge_radius;
   return s;
 }
 Shape Shape::Plane() {
@@ -228,7 +229,7 @@ struct CollisionWorld::Impl {
     std::array<double, 6> box_ref{};
     LocalBox box{};  // the shape's box in its own frame (the narrow phase's last cull)
     Eigen::Vector3d box_half = Eigen::Vector3d::Zero();  // kBox: half sides
-    double edge_radius = 0;  // kBox: rounded at this radius (Shape::edge_radius)
+    double edge_radius = 0;  // kBox, kCylinder: rounded at this radius (Shape::edge_radius)
     double mesh_curvature_radius = INFINITY;  // kMesh: geometry::SmallestCurvatureRadius
     // A rounded box's ODE geoms (in the group's space, `id` then in none: it only gives the
     // ODE box), each at X_GP in the geom's frame.
@@ -473,6 +474,9 @@ int CollisionWorld::Add(const Shape& shape, int group, const Eigen::Isometry3d& 
     case ShapeType::kCylinder:
       require(s.x() > 0 && s.y() > 0 && s.allFinite(),
               "a cylinder needs a positive radius and length");
+      require(std::isfinite(shape.edge_radius) && shape.edge_radius >= 0 &&
+                  shape.edge_radius <= std::min(s.x(), 0.5 * s.y()),
+              "a cylinder's edge radius must lie in [0, min(radius, half its length)]");
       geom = dCreateCylinder(space, s.x(), s.y());
       break;
     case ShapeType::kPlane: {
@@ -506,6 +510,7 @@ int CollisionWorld::Add(const Shape& shape, int group, const Eigen::Isometry3d& 
   g.radius = BoundingRadius(shape, &mesh);
   g.box = box;
   if (shape.type == ShapeType::kMesh) g.mesh_curvature_radius = geometry::SmallestCurvatureRadius(mesh);
+  if (shape.type == ShapeType::kCylinder) g.edge_radius = shape.edge_radius;
   if (shape.type == ShapeType::kBox) {
     g.box_half = shape.size / 2;
     g.edge_radius = shape.edge_radius;
@@ -651,12 +656,45 @@ double CollisionWorld::curvature_radius(int geom) const {
   switch (dGeomGetClass(g.id)) {
     case dSphereClass: return dGeomSphereGetRadius(g.id);
     case dCapsuleClass:
-    case dCylinderClass: return g.box.radius - kShapeBoxGrowth;
+    case dCylinderClass: return g.edge_radius > 0 ? g.edge_radius : g.box.radius - kShapeBoxGrowth;
     case dBoxClass: return g.edge_radius > 0 ? g.edge_radius : INFINITY;
     case dTriMeshClass: return g.mesh_curvature_radius;
     default: return INFINITY;
   }
 }
+
+namespace {
+
+// The signed distance of p (the shape's frame) from a cylinder of radius r and half length h
+// whose rims are rounded by e.
+double RoundedCylinderDistance(const Eigen::Vector3d& p, double r, double h, double e) {
+  const Eigen::Vector2d q(std::hypot(p.x(), p.y()) - (r - e), std::abs(p.z()) - (h - e));
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0) - e;
+}
+
+// A ray on a cylinder with rounded rims, given t_flat, where it meets the flat cylinder around
+// them: the same point on a face's flat part or the side's straight part; else on through the
+// rim's corner by sphere tracing the distance (steps of the distance to the rounded surface
+// never pass it), to 1e-10 m.
+double RayRoundedRim(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, double h,
+                     double e, double t_flat, double length) {
+  if (std::isnan(t_flat)) return t_flat;
+  const Eigen::Vector3d p = o + t_flat * d;
+  if (std::hypot(p.x(), p.y()) <= r - e + 1e-12 || std::abs(p.z()) <= h - e + 1e-12) return t_flat;
+  double t = t_flat;
+  for (int i = 0; i < 200 && t <= length; ++i) {
+    const double s = RoundedCylinderDistance(o + t * d, r, h, e);
+    if (s < 1e-10) return t;
+    t += s;
+    // Out of the flat cylinder: the ray passed the corner without meeting the rim (both
+    // shapes are convex, so it does not come back).
+    const Eigen::Vector3d q = o + t * d;
+    if (std::hypot(q.x(), q.y()) > r + 1e-9 || std::abs(q.z()) > h + 1e-9) return kNoHit;
+  }
+  return kNoHit;
+}
+
+}  // namespace
 
 double CollisionWorld::CastRay(int geom, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                                double length) const {
@@ -678,13 +716,16 @@ double CollisionWorld::CastRay(int geom, const Eigen::Vector3d& origin, const Ei
     const Eigen::Vector3d o = X_GW * origin, d = X_GW.linear() * dir;
     switch (cls) {
       case dSphereClass: return RaySphere(o, d, Eigen::Vector3d::Zero(), dGeomSphereGetRadius(g.id), length);
-      case dCapsuleClass:
+      case dCapsuleClass: {
+        dReal r, l;
+        dGeomCapsuleGetParams(g.id, &r, &l);
+        return RayCapsule(o, d, r, l / 2, length);
+      }
       case dCylinderClass: {
         dReal r, l;
-        if (cls == dCapsuleClass) dGeomCapsuleGetParams(g.id, &r, &l);
-        else dGeomCylinderGetParams(g.id, &r, &l);
-        return cls == dCapsuleClass ? RayCapsule(o, d, r, l / 2, length)
-                                    : RayCylinder(o, d, r, l / 2, length);
+        dGeomCylinderGetParams(g.id, &r, &l);
+        const double t = RayCylinder(o, d, r, l / 2, length);
+        return g.edge_radius > 0 ? RayRoundedRim(o, d, r, l / 2, g.edge_radius, t, length) : t;
       }
       case dBoxClass: {
         const double t_box = RayBox(o, d, g.box_half, length);

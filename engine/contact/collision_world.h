@@ -39,12 +39,19 @@ struct Shape {
   // kBox: > 0 rounds its edges and corners at this radius (the box shrunk by it, swept by a
   // sphere of it), for ODE's colliders and the rays alike: ODE sees three slabs and twelve
   // edge capsules, whose points form one patch. At most half the smallest side.
+  // kCylinder: > 0 is the radius of the rounded rims the cylinder stands for (a robot link's
+  // rounded drum, robot_description.h CollisionPrimitive), at most the radius and half the
+  // length: the rays (CastRay, so the contact patch and its pressure) and curvature_radius see
+  // the rims rounded, ODE collides the flat cylinder around them (its rim stands out by at
+  // most 0.41 of the edge radius, so the force's depth there is up to that much deeper; the
+  // patch is then taken at the pair's depth, contact_patch.h). The pressure of a rim contact
+  // so rests on the rim the link has, not on the primitive's sharp edge.
   double edge_radius = 0;
   // Planes fill z < 0 of their frame: the frame's z axis is the outward normal.
   static Shape Box(double lx, double ly, double lz, double edge_radius = 0);
   static Shape Sphere(double r);
   static Shape Capsule(double r, double length);
-  static Shape Cylinder(double r, double length);
+  static Shape Cylinder(double r, double length, double edge_radius = 0);
   static Shape Plane();
   static Shape Mesh(const std::string& path, double shell_thickness = 0);
 };

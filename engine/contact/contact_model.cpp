@@ -42,7 +42,7 @@ std::pair<Shape, Eigen::Isometry3d> ToShape(const robot::CollisionPrimitive& p) 
     X_GP.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / length)
                         .toRotationMatrix();
   if (p.kind == robot::CollisionPrimitive::Kind::kCylinder)
-    return {Shape::Cylinder(p.radius, length), X_GP};
+    return {Shape::Cylinder(p.radius, length, p.edge_radius), X_GP};
   return {length > 0 ? Shape::Capsule(p.radius, length) : Shape::Sphere(p.radius), X_GP};
 }
 

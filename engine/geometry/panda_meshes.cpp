@@ -123,15 +123,20 @@ void WritePrimitives(int link, const std::string& path) {
     std::ofstream out(tmp);
     out << "# Collision primitives of " << PandaMeshFileName(link)
         << " (link frame, metres), written by `clampsim make-meshes`\n"
-        << "# capsule|cylinder x0 y0 z0 x1 y1 z1 radius\n";
+        << "# capsule x0 y0 z0 x1 y1 z1 radius | cylinder x0 y0 z0 x1 y1 z1 radius edge_radius\n";
     char line[256];
     for (const PandaShape& s : PandaShapes()) {
       if (s.link != link) continue;
       // %.9g keeps the table's decimals exactly as written.
-      std::snprintf(line, sizeof(line), "%s %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n",
+      std::snprintf(line, sizeof(line), "%s %.9g %.9g %.9g %.9g %.9g %.9g %.9g",
                     s.kind == Kind::kCapsule ? "capsule" : "cylinder", s.p0.x(), s.p0.y(),
                     s.p0.z(), s.p1.x(), s.p1.y(), s.p1.z(), s.radius);
       out << line;
+      if (s.kind != Kind::kCapsule) {  // the rims' edge radius, as the mesh rounds them
+        std::snprintf(line, sizeof(line), " %.9g", s.edge_radius);
+        out << line;
+      }
+      out << "\n";
     }
     if (!out) throw Error("cannot write collision primitives file '" + tmp + "'");
   }

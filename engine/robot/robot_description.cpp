@@ -133,12 +133,15 @@ std::vector<CollisionPrimitive> ReadCollisionPrimitives(const std::string& path)
     } else {
       throw Error(where + ": unknown primitive '" + kind + "' (capsule, cylinder)");
     }
-    double v[7];
-    for (int i = 0; i < 7; ++i) {
+    // A cylinder may add its rims' edge radius as an eighth number.
+    const int count = p.kind == CollisionPrimitive::Kind::kCylinder ? 8 : 7;
+    double v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (int i = 0; i < count; ++i) {
       std::string token;
       if (!(tokens >> token)) {
-        throw Error(where + ": '" + kind + "' needs 7 numbers (x0 y0 z0 x1 y1 z1 radius), got " +
-                    std::to_string(i));
+        if (i == 7) break;  // no edge radius: a sharp rim
+        throw Error(where + ": '" + kind + "' needs 7 numbers (x0 y0 z0 x1 y1 z1 radius" +
+                    (count == 8 ? " [edge_radius]" : "") + "), got " + std::to_string(i));
       }
       size_t used = 0;
       try {
@@ -150,11 +153,17 @@ std::vector<CollisionPrimitive> ReadCollisionPrimitives(const std::string& path)
         throw Error(where + ": '" + token + "' is not a finite number");
     }
     std::string extra;
-    if (tokens >> extra) throw Error(where + ": unexpected '" + extra + "' after the radius");
+    if (tokens >> extra)
+      throw Error(where + ": unexpected '" + extra + "' after the " +
+                  (count == 8 ? "edge radius" : "radius"));
     p.p0_G << v[0], v[1], v[2];
     p.p1_G << v[3], v[4], v[5];
     p.radius = v[6];
+    p.edge_radius = v[7];
     if (!(p.radius > 0)) throw Error(where + ": radius = " + FormatExact(p.radius) + " must be > 0");
+    if (!(p.edge_radius >= 0 && p.edge_radius <= std::min(p.radius, 0.5 * (p.p1_G - p.p0_G).norm())))
+      throw Error(where + ": edge radius = " + FormatExact(p.edge_radius) +
+                  " must lie in [0, min(radius, half the length)]");
     if (p.kind == CollisionPrimitive::Kind::kCylinder && !((p.p1_G - p.p0_G).norm() > 0))
       throw Error(where + ": a cylinder needs two distinct end points");
     out.push_back(p);

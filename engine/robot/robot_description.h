@@ -15,12 +15,14 @@ enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
 
 // A primitive standing in for a collision mesh in contact (see CollisionShapeDescription): a
 // capsule around the segment p0-p1 (reaching `radius` past both ends; p0 = p1 is a sphere), or
-// a cylinder with flat faces at p0 and p1. Points in the mesh's own frame G, metres.
+// a cylinder with flat faces at p0 and p1, their rims rounded by `edge_radius` (0: sharp).
+// Points in the mesh's own frame G, metres.
 struct CollisionPrimitive {
   enum class Kind { kCapsule, kCylinder };
   Kind kind = Kind::kCapsule;
   Eigen::Vector3d p0_G = Eigen::Vector3d::Zero(), p1_G = Eigen::Vector3d::Zero();
   double radius = 0;
+  double edge_radius = 0;  // cylinders only
 };
 
 // One collision shape of a link, from URDF <collision>: a mesh or a primitive.

@@ -94,6 +94,11 @@ TEST(ContactPatchTest, RaysAgreeWithABruteForceMarch) {
       {Shape::Cylinder(0.03, 0.08), [](const Eigen::Vector3d& p) {
          return std::hypot(p.x(), p.y()) <= 0.03 && std::abs(p.z()) <= 0.04;
        }},
+      // Rims rounded by 1 cm: the rays see them (collision_world.h, Shape::edge_radius).
+      {Shape::Cylinder(0.03, 0.08, 0.01), [](const Eigen::Vector3d& p) {
+         const Eigen::Vector2d q(std::hypot(p.x(), p.y()) - 0.02, std::abs(p.z()) - 0.03);
+         return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0) <= 0.01;
+       }},
   };
   for (const Case& c : cases) {
     CollisionWorld world;
@@ -366,6 +371,37 @@ TEST(ContactPatchTest, CapsuleSideIsALineContactFromAnyPointOnIt) {
       EXPECT_NEAR(p.area, expected, 0.02 * expected);
     }
   }
+}
+
+// Tests a link's rounded rim (a cylinder with edge_radius, as link 7's drum, 1 cm) pressed
+// into tissue at 45 degrees: ODE collides the flat cylinder, whose rim stands out by
+// (sqrt 2 - 1) e here, so the pair is that much deeper than the rays see; the patch is the
+// round rim's, Hertz's point contact for the force (Johnson 1985, 4.2) with radii e across the
+// rim and (rho + e cos phi) / cos phi along it, within 3%; the flat cylinder's sharp rim gives
+// several times that pressure.
+TEST(ContactPatchTest, RoundedRimIsHertzsPointContact) {
+  const double r = 0.05, h = 0.055, e = 0.01, th = kPi / 4, rho = r - e;
+  const double R2 = (rho + e * std::sin(th)) / std::sin(th);  // cos phi = sin th at the bottom
+  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(th, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (const double F : {5.0, 50.0}) {
+    const double a = std::cbrt(3 * F * std::sqrt(e * R2) / (4 * kTissueE));
+    const double depth = 1e-3;  // the round rim's, from its lowest point
+    const double low = (h - e) * std::cos(th) + rho * std::sin(th) + e;
+    Press rounded, sharp;
+    const PatchPressure p = rounded.Run(Shape::Cylinder(r, 2 * h, e), At({0, 0, low - depth}, tilt), F, kTissueE);
+    const PatchPressure q = sharp.Run(Shape::Cylinder(r, 2 * h), At({0, 0, low - depth}, tilt), F, kTissueE);
+    SCOPED_TRACE("F " + std::to_string(F));
+    EXPECT_NEAR(rounded.patch.depth, depth + (std::sqrt(2.0) - 1) * e, 1e-6);  // ODE's flat rim
+    EXPECT_NEAR(p.area, kPi * a * a, 0.03 * kPi * a * a);
+    EXPECT_NEAR(p.peak_pressure, 1.5 * F / (kPi * a * a), 0.03 * 1.5 * F / (kPi * a * a));
+    EXPECT_GT(q.peak_pressure, 2 * p.peak_pressure);
+  }
+  CollisionWorld world;
+  EXPECT_DOUBLE_EQ(world.curvature_radius(world.Add(Shape::Cylinder(r, 2 * h, e), 0, At({0, 0, 0}))), e);
+  EXPECT_THROW(world.Add(Shape::Cylinder(r, 2 * h, 0.06), 0, At({0, 0, 0})), Error);  // > r
+  EXPECT_THROW(world.Add(Shape::Cylinder(r, 0.01, 0.006), 0, At({0, 0, 0})), Error);  // > L / 2
+  EXPECT_THROW(world.Add(Shape::Cylinder(r, 2 * h, -1), 0, At({0, 0, 0})), Error);
+  EXPECT_THROW(world.Add(Shape::Cylinder(r, 2 * h, std::nan("")), 0, At({0, 0, 0})), Error);
 }
 
 }  // namespace

@@ -224,8 +224,8 @@ TEST(RobotDescriptionTest, PandaFlangeFrameCheck) {
 }
 
 // Tests that each Panda link mesh comes with its primitives sidecar, read back as the shapes the
-// mesh generator built it from (the table of engine/geometry/panda_meshes.cpp: a capsule, or the
-// flat cylinder around a rounded one), and that a mesh without a sidecar keeps none.
+// mesh generator built it from (the table of engine/geometry/panda_meshes.cpp: a capsule, or a
+// cylinder with the rounded one's edge radius), and that a mesh without a sidecar keeps none.
 TEST(RobotDescriptionTest, PandaMeshesCarryTheirPrimitives) {
   const RobotDescription panda =
       LoadUrdf(std::string(CLAMPSIM_SOURCE_DIR) + "/robots/panda/panda.urdf");
@@ -248,6 +248,8 @@ TEST(RobotDescriptionTest, PandaMeshesCarryTheirPrimitives) {
   EXPECT_EQ(flange.kind, CollisionPrimitive::Kind::kCylinder);
   EXPECT_TRUE(flange.p1_G.isApprox(Eigen::Vector3d(0, 0, 0.107), 1e-12)) << flange.p1_G;
   EXPECT_DOUBLE_EQ(flange.radius, 0.035);
+  EXPECT_DOUBLE_EQ(flange.edge_radius, 0.003);
+  EXPECT_DOUBLE_EQ(panda.links[panda.FindLink("panda_link7")].collisions.at(0).primitives.at(0).edge_radius, 0.01);
 
   const fs::path dir = fs::temp_directory_path() / "clampsim_plain_mesh";
   fs::create_directories(dir);
@@ -281,6 +283,10 @@ TEST(RobotDescriptionTest, BadPrimitivesAreNamed) {
   EXPECT_EQ(message("#\ncylinder 0 0 0 0 0 0 0.1\n"), where + "a cylinder needs two distinct end points");
   EXPECT_EQ(message("#\ncapsule 0 0 0 0 0 1\n"),
             where + "'capsule' needs 7 numbers (x0 y0 z0 x1 y1 z1 radius), got 6");
+  EXPECT_EQ(message("#\ncylinder 0 0 0 0 0 1 0.1 0.2\n"),
+            where + "edge radius = 0.2 must lie in [0, min(radius, half the length)]");
+  EXPECT_EQ(message("#\ncylinder 0 0 0 0 0 1 0.1 0.01 7\n"), where + "unexpected '7' after the edge radius");
+  EXPECT_EQ(message("#\ncapsule 0 0 0 0 0 1 0.1 0.01\n"), where + "unexpected '0.01' after the radius");
   EXPECT_EQ(message("# nothing\n"),
             "collision primitives file '" + path.string() + "' names no primitive");
   EXPECT_EQ(CollisionPrimitivesPath("/a/b/link.stl"), "/a/b/link.primitives");
