@@ -55,8 +55,11 @@ using OverlapAt = std::function<double(const Eigen::Vector3d& p_W)>;
 // body part (ISO/TS 15066's k_eff), Hertz's law with E* gives the depth that carries F, and the
 // patch is measured at that depth (a point contact: a = (3 F R / 4 E*)^(1/3); a line contact:
 // b = sqrt(4 F R / (pi L E*)); a flat face: its area at any depth), up to ten overlaps deep
-// (a light touch, where the linear law is stiffer than Hertz's). 0: the patch at the
-// overlap's depth.
+// (a light touch, where the linear law is stiffer than Hertz's); a lighter touch's patch,
+// measured there, grows to Hertz's depth as a quadric's (area ~ d for a point contact,
+// ~ sqrt(d) for a line), so its pressure falls with the force. 0: the patch at the overlap's
+// depth. The curvature is taken about the middle of the patch's longest chord through
+// p_WC, so a line contact whose point ODE put at one end is still a line.
 // `min_area` > 0 bounds the area from below (a faceted mesh touched less deeply than its
 // facets' sagitta shows one facet's corner, where the surface it stands for is smooth): a
 // patch measured smaller gets that area and the peak 1.5 x its mean (a sphere's).

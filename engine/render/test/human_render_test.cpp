@@ -52,15 +52,8 @@ Camera FrontCamera(const sim::Simulation& s) {
   return c;
 }
 
-// The pixel (column, row) that p_W projects to: a pinhole camera of c's vertical field of view.
-Eigen::Vector2d Project(const Camera& c, const Eigen::Vector3d& p_W) {
-  const Eigen::Vector3d f = (c.target - c.eye).normalized();
-  const Eigen::Vector3d right = f.cross(c.up).normalized(), up = right.cross(f);
-  const Eigen::Vector3d d = p_W - c.eye;
-  const double t = std::tan(c.fov_deg * M_PI / 360) * d.dot(f);
-  const double x = d.dot(right) / (t * kW / kH), y = d.dot(up) / t;
-  return {(x + 1) / 2 * kW, (1 - y) / 2 * kH};
-}
+// The pixel (column, row) that p_W projects to in a kW x kH image.
+Eigen::Vector2d Project(const Camera& c, const Eigen::Vector3d& p_W) { return ProjectToPixel(c, kW, kH, p_W); }
 
 // Skin: red over green over blue, blue well below red (the shaded skin colour keeps its hue;
 // the grey robot, the blue-grey background and the environment's beige do not have it).
