@@ -13,7 +13,7 @@ foreach(script ${regression_scripts})
 endforeach()
 
 # The human examples, short runs; each checks its outcome with clampsim.expect_*.
-foreach(example human_hand_wall_press human_workbench)
+foreach(example human_hand_wall_press human_workbench human_forearm_press)
   add_test(NAME examples.${example} COMMAND ${EXE} run scripts/${example}.lua
            --out ${TEST_OUT}/examples/${example} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(examples.${example} PROPERTIES LABELS regression)
