@@ -12,6 +12,7 @@
 
 #include "clamp/obb_distance.h"
 #include "common/error.h"
+#include "common/format.h"
 #include "contact/shape_mesh.h"
 #include "geometry/mesh.h"
 
@@ -446,8 +447,8 @@ int CollisionWorld::Add(const Shape& shape, int group, const Eigen::Isometry3d& 
   const Eigen::Vector3d& s = shape.size;
   auto require = [&](bool ok, const char* what) {
     if (!ok) {
-      throw Error(std::string("collision shape: ") + what + " (size " + std::to_string(s.x()) +
-                  ", " + std::to_string(s.y()) + ", " + std::to_string(s.z()) + ")");
+      throw Error(std::string("collision shape: ") + what + " (size " + FormatExact(s.x()) +
+                  ", " + FormatExact(s.y()) + ", " + FormatExact(s.z()) + ")");
     }
   };
   dGeomID geom = nullptr;

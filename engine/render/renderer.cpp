@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "common/error.h"
+#include "common/format.h"
 #include "render/label.h"
 
 namespace clampsim::render {
@@ -135,7 +136,7 @@ void Camera::Validate() const {
   if (f.normalized().cross(up.normalized()).norm() < 1e-6)
     throw Error("camera: up is parallel to the view direction (target - eye)");
   if (!(fov_deg > 1 && fov_deg < 170))
-    throw Error("camera: fov must lie in (1, 170) degrees, got " + std::to_string(fov_deg));
+    throw Error("camera: fov must lie in (1, 170) degrees, got " + FormatExact(fov_deg));
 }
 
 std::vector<std::string> CameraNames() { return {"auto", "closeup", "front", "side", "top", "iso"}; }
