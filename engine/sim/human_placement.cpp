@@ -91,7 +91,7 @@ std::pair<double, double> HeightRange(const contact::Shape& shape, const Eigen::
 class PlacementWorld {
  public:
   PlacementWorld(const HumanSpec& spec, const std::vector<contact::EnvironmentPart>& parts)
-      : spec_(spec), parts_(parts) {
+      : spec_(spec) {
     for (const human::Segment& seg : spec.model.segments)
       for (const human::SegmentGeometry& g : seg.geometries) {
         geometries_.push_back(&g);
@@ -184,7 +184,6 @@ class PlacementWorld {
     return static_cast<int>(std::find(ids_.begin(), ids_.end(), geom) - ids_.begin());
   }
   const HumanSpec& spec_;
-  const std::vector<contact::EnvironmentPart>& parts_;
   contact::CollisionWorld world_;
   std::vector<const human::SegmentGeometry*> geometries_;
   std::vector<int> segment_of_, ids_, part_ids_;
@@ -247,9 +246,8 @@ Placement PlaceHuman(HumanSpec* spec, const RestRequest& request,
     known += (known.empty() ? "" : ", ") + world.geometry(i).name;
   }
   if (rest.empty()) {
-    for (const human::Segment& s : model.segments)
-      if (model.FindSegment(s.name) >= 0 && (", " + known + ", ").find(", " + s.name + ", ") == std::string::npos)
-        known += ", " + s.name;
+    for (const human::Segment& s : model.segments)  // the segments that are no geometry's name
+      if ((", " + known + ", ").find(", " + s.name + ", ") == std::string::npos) known += ", " + s.name;
     throw Error(ctx + ": no segment or geometry named '" + request.segment + "' (valid: " + known + ")");
   }
   // The coordinate to turn, if any.
