@@ -7,7 +7,8 @@
 
 #include "common/error.h"
 #include "contact/contact_patch.h"
-#include "robot/robot_internal.h"
+#include "robot/robot.h"
+#include "robot/simbody_frames.h"
 
 namespace clampsim::contact {
 namespace {
@@ -127,7 +128,7 @@ struct ContactModel::Impl {
            int compound = -1, const BodyPartGeometry* part = nullptr) {
     const bool moving = body != SimTK::GroundIndex;
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    if (!moving) X = robot::internal::ToIsometry(X_BG);
+    if (!moving) X = robot::ToIsometry(X_BG);
     const Shape collided = group == kBodyPartGroup ? TissueShape(shape) : shape;
     const int id = world.Add(collided, group, X, compound);
     geoms.resize(id + 1);
@@ -194,7 +195,7 @@ struct ContactModel::Impl {
         X_WB = &matter->getMobilizedBody(g.body).getBodyTransform(s);
         last = g.body;
       }
-      world.SetPose(static_cast<int>(id), robot::internal::ToIsometry(*X_WB * g.X_BG));
+      world.SetPose(static_cast<int>(id), robot::ToIsometry(*X_WB * g.X_BG));
     }
     patches.clear();
     for (const auto& [group_a, group_b] : {std::pair{kRobotGroup, kEnvironmentGroup},
@@ -434,10 +435,9 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
   const robot::RobotDescription& d = robot.description();
   int next_compound = 0;
   for (size_t l = 0; l < d.links.size(); ++l) {
-    const robot::internal::LinkFrame& frame =
-        robot::internal::GetLinkFrame(robot, static_cast<int>(l));
+    const robot::LinkBody frame = robot::GetLinkBody(robot, static_cast<int>(l));
     for (const auto& c : d.links[l].collisions) {
-      const SimTK::Transform X_BG = frame.X_BL * robot::internal::ToTransform(c.X_LG);
+      const SimTK::Transform X_BG = frame.X_BL * robot::ToTransform(c.X_LG);
       if (c.primitives.empty()) {
         im.Add(ToShape(c), kRobotGroup, d.links[l].name, frame.body, X_BG, options.robot_material);
         continue;
@@ -447,7 +447,7 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
       for (const robot::CollisionPrimitive& p : c.primitives) {
         const auto [shape, X_GP] = ToShape(p);
         im.Add(shape, kRobotGroup, d.links[l].name, frame.body,
-               X_BG * robot::internal::ToTransform(X_GP), options.robot_material, next_compound);
+               X_BG * robot::ToTransform(X_GP), options.robot_material, next_compound);
       }
       ++next_compound;
     }
@@ -462,7 +462,7 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
     unique(p.name);
     p.material.Validate("environment part '" + p.name + "'");
     im.Add(p.shape, kEnvironmentGroup, p.name, SimTK::GroundIndex,
-           robot::internal::ToTransform(p.X_WP), p.material);
+           robot::ToTransform(p.X_WP), p.material);
   }
   im.body_parts = body_parts;  // stable from here: geoms point to their area_at
   for (const BodyPartGeometry& b : im.body_parts) {
@@ -481,7 +481,7 @@ ContactModel::ContactModel(const robot::Robot& robot, const std::vector<Environm
       b.area_materials[k].Validate(where + " area_materials['" + b.areas[k] + "']");
     }
     im.Add(b.shape, kBodyPartGroup, b.name, SimTK::MobilizedBodyIndex(b.body),
-           robot::internal::ToTransform(b.X_BG), b.material, -1, &b);
+           robot::ToTransform(b.X_BG), b.material, -1, &b);
   }
   for (const auto& [first, second] : options.excluded_pairs) {
     int matched = 0;

@@ -403,10 +403,11 @@ double Robot::CalcMechanicalEnergy(const SimTK::State& s) const {
 
 }  // namespace clampsim::robot
 
-namespace clampsim::robot::internal {
+namespace clampsim::robot {
 
-const LinkFrame& GetLinkFrame(const Robot& robot, int link) {
-  return robot.impl_->tree.link_frames.at(link);
+LinkBody GetLinkBody(const Robot& robot, int link) {
+  const internal::LinkFrame& f = robot.impl_->tree.link_frames.at(link);
+  return {f.body, f.X_BL};
 }
 
-}  // namespace clampsim::robot::internal
+}  // namespace clampsim::robot

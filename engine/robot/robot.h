@@ -23,10 +23,8 @@ class GeneralForceSubsystem;
 namespace clampsim::robot {
 
 class Robot;
-namespace internal {
-struct LinkFrame;
-const LinkFrame& GetLinkFrame(const Robot& robot, int link);
-}  // namespace internal
+struct LinkBody;
+LinkBody GetLinkBody(const Robot& robot, int link);  // simbody_frames.h
 
 enum class JointMode { kFlexible, kRigid };
 
@@ -102,7 +100,7 @@ class Robot {
   double CalcMechanicalEnergy(const SimTK::State& s) const;
 
  private:
-  friend const internal::LinkFrame& internal::GetLinkFrame(const Robot& robot, int link);
+  friend LinkBody GetLinkBody(const Robot& robot, int link);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -2,7 +2,7 @@
 
 #include "common/error.h"
 
-namespace clampsim::robot::internal {
+namespace clampsim::robot {
 
 SimTK::Transform ToTransform(const Eigen::Isometry3d& X) {
   SimTK::Mat33 R;
@@ -22,6 +22,10 @@ Eigen::Isometry3d ToIsometry(const SimTK::Transform& X) {
   }
   return out;
 }
+
+}  // namespace clampsim::robot
+
+namespace clampsim::robot::internal {
 
 LinkTree BuildLinkTree(const RobotDescription& robot, const Eigen::Isometry3d& X_WB,
                        SimTK::SimbodyMatterSubsystem* matter) {

@@ -7,6 +7,7 @@
 #include <Simbody.h>
 
 #include "robot/robot_description.h"
+#include "robot/simbody_frames.h"
 
 namespace clampsim::robot::internal {
 
@@ -23,7 +24,7 @@ struct LinkTree {
 LinkTree BuildLinkTree(const RobotDescription& robot, const Eigen::Isometry3d& X_WB,
                        SimTK::SimbodyMatterSubsystem* matter);
 
-SimTK::Transform ToTransform(const Eigen::Isometry3d& X);
-Eigen::Isometry3d ToIsometry(const SimTK::Transform& X);
+using robot::ToIsometry;
+using robot::ToTransform;
 
 }  // namespace clampsim::robot::internal

@@ -4,7 +4,8 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "robot/robot_internal.h"
+#include "robot/robot.h"
+#include "robot/simbody_frames.h"
 
 namespace clampsim::sim {
 namespace {
@@ -101,7 +102,7 @@ void SceneAssembly::AddBodyPart(const BodyPartSpec& spec) {
     SimTK::Body::Rigid body(SimTK::MassProperties(m, SimTK::Vec3(0),
                                                   SimTK::UnitInertia::sphere(0.05) * m));
     sprung.body = SimTK::MobilizedBody::Translation(
-        matter_.updGround(), robot::internal::ToTransform(spec.X_WP), body, SimTK::Transform());
+        matter_.updGround(), robot::ToTransform(spec.X_WP), body, SimTK::Transform());
     const double damping =
         spec.mount_damping >= 0 ? spec.mount_damping : 2 * std::sqrt(spec.mount_stiffness * m);
     for (int i = 0; i < 3; ++i) {
@@ -151,7 +152,7 @@ void SceneAssembly::AddExternalForce(SimTK::State* s, int link, const Eigen::Vec
     throw Error("external force: link index " + std::to_string(link) + " out of range");
   if (!p_L.allFinite() || !f_W.allFinite())
     throw Error("external force: the point and the force must be finite");
-  const robot::internal::LinkFrame& frame = robot::internal::GetLinkFrame(r, link);
+  const robot::LinkBody frame = robot::GetLinkBody(r, link);
   const SimTK::Vec3 p_B = frame.X_BL * SimTK::Vec3(p_L.x(), p_L.y(), p_L.z());
   PushExternalForce(s, {frame.body, p_B, SimTK::Vec3(f_W.x(), f_W.y(), f_W.z())});
 }
@@ -277,7 +278,7 @@ std::string SceneAssembly::BodyName(int mobilized_body) const {
   if (robot_) {
     const robot::RobotDescription& d = robot_->description();
     for (size_t l = 0; l < d.links.size(); ++l)
-      if (robot::internal::GetLinkFrame(*robot_, static_cast<int>(l)).body == b) return d.links[l].name;
+      if (robot::GetLinkBody(*robot_, static_cast<int>(l)).body == b) return d.links[l].name;
   }
   for (size_t i = 0; i < sprung_.size() && i < body_parts_.size(); ++i)
     if (sprung_[i].body.isInSubsystem() && sprung_[i].body.getMobilizedBodyIndex() == b)

@@ -10,7 +10,8 @@
 
 #include "common/error.h"
 #include "common/format.h"
-#include "robot/robot_internal.h"
+#include "robot/robot.h"
+#include "robot/simbody_frames.h"
 #include "sim/scene_assembly.h"
 
 namespace clampsim::sim {
@@ -231,7 +232,7 @@ void SceneAssembly::AddHuman(const HumanSpec& requested) {
       // articulated-body pass at every evaluation, two three-coordinate ones closed-form 3x3
       // inverses (engine/sim/README.md "The human's compliant base"; human_base_test.cpp
       // checks the base against LinearBushing).
-      const SimTK::Transform X_GB = robot::internal::ToTransform(X_WB);
+      const SimTK::Transform X_GB = robot::ToTransform(X_WB);
       joints->base.fixed = m.base_fixed;
       if (m.base_fixed) {  // fixed_joints "base": the trunk and what is fixed to it are Ground's
         joints->base.body = joints->base.carrier = SimTK::GroundIndex;
@@ -253,7 +254,7 @@ void SceneAssembly::AddHuman(const HumanSpec& requested) {
       Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();
       X_PJ.translation() = seg.p_PJ;
       const SimTK::Transform X_PF =
-          robot::internal::ToTransform(hb.X_BS[seg.parent] * X_PJ) * SimTK::Transform(R, SimTK::Vec3(0));
+          robot::ToTransform(hb.X_BS[seg.parent] * X_PJ) * SimTK::Transform(R, SimTK::Vec3(0));
       const SimTK::Transform X_BM;  // B is M (see above)
       switch (seg.joint_type) {
         case human::JointType::kGimbal: mobod = SimTK::MobilizedBody::Gimbal(parent, X_PF, body, X_BM); break;
@@ -337,7 +338,7 @@ std::pair<int, int> SceneAssembly::FindHumanCoordinate(const std::string& name) 
 Eigen::Isometry3d SceneAssembly::HumanSegmentPose(const SimTK::State& s, int segment) const {
   system_.realize(s, SimTK::Stage::Position);
   const SimTK::MobilizedBody& b = human_bodies_.bodies[human_bodies_.body_of[segment]];
-  return robot::internal::ToIsometry(b.getBodyTransform(s)) * human_bodies_.X_BS[segment];
+  return robot::ToIsometry(b.getBodyTransform(s)) * human_bodies_.X_BS[segment];
 }
 
 namespace {
