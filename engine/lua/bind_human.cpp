@@ -458,11 +458,7 @@ int l_h_placement(lua_State* L) {
     lua_newtable(L);
     for (const auto& [k, v] : p->joints) SetNumberField(L, k.c_str(), v);
     lua_setfield(L, -2, "joints");
-    lua_createtable(L, static_cast<int>(p->posed.size()), 0);
-    for (size_t i = 0; i < p->posed.size(); ++i) {
-      lua_pushstring(L, p->posed[i].c_str());
-      lua_rawseti(L, -2, static_cast<int>(i) + 1);
-    }
+    PushNames(L, p->posed);
     lua_setfield(L, -2, "posed");
     return 1;
   });

@@ -125,6 +125,22 @@ struct ContextDeleter {
   void operator()(osmesa_context* c) const { OSMesaDestroyContext(c); }
 };
 
+// An OSMesa context current on a W x H RGBA buffer of its own (the buffer moves with it).
+struct Offscreen {
+  std::unique_ptr<osmesa_context, ContextDeleter> context;
+  std::vector<uint8_t> rgba;
+};
+Offscreen MakeOffscreen(int W, int H) {
+  Offscreen off{std::unique_ptr<osmesa_context, ContextDeleter>(
+                    OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr)),
+                std::vector<uint8_t>(static_cast<size_t>(W) * H * 4)};
+  if (!off.context) throw Error("render: OSMesa could not create a context");
+  if (!OSMesaMakeCurrent(off.context.get(), off.rgba.data(), GL_UNSIGNED_BYTE, W, H))
+    throw Error("render: OSMesa could not bind a " + std::to_string(W) + "x" +
+                std::to_string(H) + " buffer");
+  return off;
+}
+
 }  // namespace
 
 void Camera::Validate() const {
@@ -294,13 +310,8 @@ Image Render(const SceneView& view, const Camera& camera, int width, int height)
   camera.Validate();
   CheckImageSize(width, height);
   const int W = width * kSupersample, H = height * kSupersample;
-  std::unique_ptr<osmesa_context, ContextDeleter> ctx(
-      OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr));
-  if (!ctx) throw Error("render: OSMesa could not create a context");
-  std::vector<uint8_t> buffer(static_cast<size_t>(W) * H * 4);
-  if (!OSMesaMakeCurrent(ctx.get(), buffer.data(), GL_UNSIGNED_BYTE, W, H))
-    throw Error("render: OSMesa could not bind a " + std::to_string(W) + "x" +
-                std::to_string(H) + " buffer");
+  const Offscreen off = MakeOffscreen(W, H);
+  const std::vector<uint8_t>& buffer = off.rgba;
 
   glClearColor(0.93f, 0.94f, 0.96f, 1.0f);
   SetUpView(view, camera, W, H);
@@ -402,12 +413,8 @@ Eigen::Vector2d ProjectToPixel(const Camera& c, int width, int height, const Eig
 std::vector<int> RenderItemIds(const SceneView& view, const Camera& camera, int width, int height) {
   camera.Validate();
   CheckImageSize(width, height);
-  std::unique_ptr<osmesa_context, ContextDeleter> ctx(
-      OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr));
-  if (!ctx) throw Error("render: OSMesa could not create a context");
-  std::vector<uint8_t> buffer(static_cast<size_t>(width) * height * 4);
-  if (!OSMesaMakeCurrent(ctx.get(), buffer.data(), GL_UNSIGNED_BYTE, width, height))
-    throw Error("render: OSMesa could not bind a buffer");
+  const Offscreen off = MakeOffscreen(width, height);
+  const std::vector<uint8_t>& buffer = off.rgba;
   glClearColor(0, 0, 0, 1);
   SetUpView(view, camera, width, height);
   glDisable(GL_LIGHTING);

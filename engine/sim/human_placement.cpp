@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "common/atomic_file.h"
@@ -189,6 +191,19 @@ class PlacementWorld {
   std::vector<int> segment_of_, ids_, part_ids_;
 };
 
+// From `from` toward `dir` in steps of kAngleStep within [lo, hi]: the first angle at which
+// `changed` holds, and the angle before it; nothing when the range ends first.
+std::optional<std::pair<double, double>> SweepUntil(double from, double dir, double lo, double hi,
+                                                    const std::function<bool(double)>& changed) {
+  double prev = from;
+  for (double a = from + dir * kAngleStep;; a += dir * kAngleStep) {
+    a = std::clamp(a, lo, hi);
+    if (changed(a)) return std::make_pair(prev, a);
+    if (a == lo || a == hi) return std::nullopt;
+    prev = a;
+  }
+}
+
 std::string Fixed(double v, int digits) {
   char buffer[48];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
@@ -315,22 +330,14 @@ Placement PlaceHuman(HumanSpec* spec, const RestRequest& request,
     const bool inside = evaluate(start).depth > 0;
     double best = std::numeric_limits<double>::infinity();
     for (double dir : {-1.0, 1.0}) {
-      double prev = start;
-      for (double a = start + dir * kAngleStep;; a += dir * kAngleStep) {
-        a = std::clamp(a, coord->lower, coord->upper);
-        const bool now = evaluate(a).depth > 0;
-        if (now != inside) {
-          if (std::abs(a - start) < best) {
-            const auto [xa, ta] = inside ? bisect(a, prev) : bisect(prev, a);
-            best = std::abs(a - start);
-            x = xa;
-            touch = ta;
-          }
-          break;
-        }
-        if (a == coord->lower || a == coord->upper) break;
-        prev = a;
-      }
+      const auto hit = SweepUntil(start, dir, coord->lower, coord->upper,
+                                  [&](double a) { return (evaluate(a).depth > 0) != inside; });
+      if (!hit || !(std::abs(hit->second - start) < best)) continue;
+      const auto [prev, a] = *hit;
+      const auto [xa, ta] = inside ? bisect(a, prev) : bisect(prev, a);
+      best = std::abs(a - start);
+      x = xa;
+      touch = ta;
     }
     if (!std::isfinite(best))
       throw Error(ctx + ": turning '" + request.joint + "' within its range [" + Fixed(coord->lower, 3) +
@@ -369,23 +376,16 @@ Placement PlaceHuman(HumanSpec* spec, const RestRequest& request,
       };
       double best = std::numeric_limits<double>::infinity(), best_angle = from;
       for (double dir : {-1.0, 1.0}) {
-        double prev = from;
-        for (double angle = from + dir * kAngleStep;; angle += dir * kAngleStep) {
-          angle = std::clamp(angle, c.lower, c.upper);
-          if (clear(angle)) {
-            double bad = prev, good = angle;  // to the boundary: the least turn that clears
-            for (int k = 0; k < 40; ++k) {
-              const double mid = 0.5 * (bad + good);
-              (clear(mid) ? good : bad) = mid;
-            }
-            if (std::abs(good - from) < best) {
-              best = std::abs(good - from);
-              best_angle = good;
-            }
-            break;
-          }
-          if (angle == c.lower || angle == c.upper) break;
-          prev = angle;
+        const auto hit = SweepUntil(from, dir, c.lower, c.upper, clear);
+        if (!hit) continue;
+        double bad = hit->first, good = hit->second;  // to the boundary: the least turn that clears
+        for (int k = 0; k < 40; ++k) {
+          const double mid = 0.5 * (bad + good);
+          (clear(mid) ? good : bad) = mid;
+        }
+        if (std::abs(good - from) < best) {
+          best = std::abs(good - from);
+          best_angle = good;
         }
       }
       c.rest = std::isfinite(best) ? best_angle : from;
